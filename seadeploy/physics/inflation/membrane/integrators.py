@@ -79,6 +79,8 @@ class StepControl:
     pressure_scale_Pa: float = 1.0e4
     line_search_max: int = 6
     linear_solver: str = "superlu"
+    merit_slack: float = 1.0
+    predictor_fraction: float = 0.0
 
 
 @dataclass
@@ -211,7 +213,8 @@ class ImplicitIntegrator:
             dof = np.where(ok, dof, 0)
             rows.append(np.repeat(dof, 12, axis=1).ravel())
             cols.append(np.tile(dof, (1, 12)).ravel())
-            vals.append((k * vv[:, :, None] * vv[:, None, :]).ravel())
+            kk = np.broadcast_to(np.asarray(k, float), (len(nodes),))[:, None, None]
+            vals.append((kk * vv[:, :, None] * vv[:, None, :]).ravel())
         C = sp.csc_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
                           shape=A.shape)
         return (A + C).tocsc()
@@ -241,9 +244,13 @@ class ImplicitIntegrator:
         group_centroids(st.x, mdl.triangles, topo.tri_group, topo.n_groups, self.origin)
         if self.hydro is not None:
             self.hydro.bind(mdl.triangles, topo.tri_group, self.origin, topo.n_groups)
-        # start Newton from the last state (a velocity extrapolation after a snap-through of
-        # slack film can land far outside the convergence basin)
+        self.effects.begin_step(st.x)
+        # start Newton from a damped velocity extrapolation (a full one after a snap-through of
+        # slack film can land outside the convergence basin; the step is then cut, which shrinks
+        # the extrapolation with it)
         x = st.x.copy()
+        if ctl.predictor_fraction > 0.0:
+            x = x + (ctl.predictor_fraction * dt) * st.v
         p = st.pressure_Pa.copy()
         fo = pat.free_of.reshape(-1, 3)
         fmask = fo >= 0
@@ -288,7 +295,7 @@ class ImplicitIntegrator:
                     rg_t, comp_t, m_t = self._residual(xt, pt, x_hat, x_hat_v, alpha, m_pred,
                                                        dm_dp, None, dt, en, False)
                     phi_t = self._merit(self.rf, rg_t, fscale, kref)
-                    if np.isfinite(phi_t) and (phi_t < phi or phi_t < 1e-3):
+                    if np.isfinite(phi_t) and (phi_t < phi * ctl.merit_slack or phi_t < 1e-3):
                         accepted = True
                         break
                     lam *= 0.5
@@ -321,6 +328,9 @@ class ImplicitIntegrator:
             stats.message = (f"Newton did not converge in {ctl.newton_max_iter} iterations "
                              f"(force residual {stats.last_residual:.3g} of scale, pressure residual "
                              f"{stats.last_pressure_residual_Pa:.3g} Pa)")
+            return False, None, en
+        if not self.effects.accept(x):
+            stats.message = "a contact pair closed within one step without being tracked"
             return False, None, en
         # final energies at the converged state (residual call refreshed ctx energies)
         v_new = alpha * (x - x_hat_v)

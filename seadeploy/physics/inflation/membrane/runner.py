@@ -8,6 +8,7 @@ the Z-folded bladder; tests and studies with pillows and tubes).
 from __future__ import annotations
 
 import math
+import os
 import time
 from dataclasses import dataclass
 
@@ -39,6 +40,8 @@ from seadeploy.physics.inflation.membrane.mesh import MembraneMesh
 from seadeploy.physics.inflation.membrane.spec import InflationMembraneSpec
 
 __all__ = ["run_inflation", "build_effects", "make_fluid", "SUPPORTED_EFFECTS", "RunSetup"]
+
+_TRACE = bool(os.environ.get("SEADEPLOY_MEMBRANE_TRACE"))
 
 SUPPORTED_EFFECTS = frozenset(Effect)
 
@@ -142,7 +145,8 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
                             node_mass=node_mass, recorder=recorder, entity=entity, wall0=wall0)
     ctl = StepControl(scheme=spec.integrator, newton_max_iter=spec.newton_max_iter,
                       force_rtol=spec.newton_force_rtol, pressure_tol_Pa=spec.newton_pressure_tol_Pa,
-                      linear_solver=spec.linear_solver)
+                      linear_solver=spec.linear_solver, merit_slack=spec.newton_merit_slack,
+                      predictor_fraction=spec.predictor_fraction)
     integ = ImplicitIntegrator(model, eff, fl, ctl, node_mass_kg=node_mass)
     held = tuple(True for _ in mesh.ties)
     topo = integ.set_topology(held)
@@ -198,9 +202,15 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
         m_in[inlet_g] = q * h * fl.rho_kgpm3
         scheme = spec.integrator if steps > 0 else "backward_euler"
         ok, new, en = integ.step(st, h, m_in, leak_flow, scheme)
+        if _TRACE:
+            print(f"t {st.t_s:9.5f} h {h:.2e} {'ok ' if ok else 'CUT'} it "
+                  f"{integ.stats.extra.get('last_iters', 0):2d} p "
+                  f"{np.round(new.pressure_Pa if ok else st.pressure_Pa, 1).tolist()} "
+                  f"wall {time.perf_counter() - wall0:7.2f} {'' if ok else integ.stats.message}",
+                  flush=True)
         if not ok:
             cuts += 1
-            dt = h / 4.0
+            dt = h / spec.dt_cut_factor
             if dt < spec.dt_min_s:
                 failure = (f"time step fell below dt_min_s = {spec.dt_min_s:g} s at t = {st.t_s:.6g} s: "
                            f"{integ.stats.message}")
@@ -219,7 +229,7 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
         st = new
         vol_prev = vol_new
         peak_p = max(peak_p, float(np.max(st.pressure_Pa)))
-        if integ.stats.newton_iterations and integ.stats.extra.get("last_iters", 0) <= 4:
+        if integ.stats.newton_iterations and integ.stats.extra.get("last_iters", 0) <= spec.dt_grow_max_iterations:
             dt = min(h * 1.5, spec.dt_max_s)
         # burst check on the film bulk
         if en.get("_burst_stress", 0.0) > model.burst_stress_Pa:

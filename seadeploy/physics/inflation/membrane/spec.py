@@ -22,6 +22,16 @@ class InflationMembraneSpec(FrozenSpec):
     dt_min_s: PositiveFloat = Field(1.0e-7, description="smallest implicit step before the run fails (s)")
     dt_max_s: PositiveFloat = Field(5.0e-2, description="largest implicit step (s)")
     newton_max_iter: PositiveInt = Field(12, description="Newton iterations per step before a cut (-)")
+    newton_merit_slack: PositiveFloat = Field(
+        10.0, description="line search accepts a Newton step whose merit is up to this factor above "
+                          "the last (non-monotone: a monotone search stalls on the near-incompressible "
+                          "volume constraint's curvature) (-)")
+    predictor_fraction: float = Field(
+        0.5, ge=0.0, le=1.0, description="Newton starts from x + f dt v (0: the last state) (-)")
+    dt_grow_max_iterations: PositiveInt = Field(
+        6, description="a step that converged in at most this many Newton iterations grows the next "
+                       "step by 1.5 (-)")
+    dt_cut_factor: float = Field(4.0, gt=1.0, description="a failed step is retried at dt / this (-)")
     newton_force_rtol: PositiveFloat = Field(
         1.0e-3, description="force residual tolerance relative to (10 kPa x largest node area) (-)")
     newton_pressure_tol_Pa: PositiveFloat = Field(

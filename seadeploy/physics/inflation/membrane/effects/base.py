@@ -53,6 +53,13 @@ class MembraneEffect:
     def setup_mass(self, mass: np.ndarray) -> None:
         """Add lumped inertia (only the added-mass effect)."""
 
+    def begin_step(self, x: np.ndarray) -> None:
+        """Freeze per-step state (contact pairs) at the step's start positions."""
+
+    def accept(self, x: np.ndarray) -> bool:
+        """Whether a converged step's end state is consistent with the frozen state."""
+        return True
+
     def forces(self, ctx: EffectContext) -> None:
         """Add residual and tangent terms (force effects)."""
 
@@ -82,6 +89,13 @@ class EffectSet:
     def setup_mass(self, mass):
         for m in self.members:
             m.setup_mass(mass)
+
+    def begin_step(self, x):
+        for m in self.members:
+            m.begin_step(x)
+
+    def accept(self, x) -> bool:
+        return all(m.accept(x) for m in self.members)
 
     def forces(self, ctx):
         for m in self.members:
