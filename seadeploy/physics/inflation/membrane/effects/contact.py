@@ -281,7 +281,6 @@ class EffectContact(MembraneEffect):
 
     def begin_step(self, x: np.ndarray) -> None:
         """Freeze the candidate pairs for the coming step."""
-        self.x_start = x.copy()
         self.n_cand = self._detect(x, self.d0 + self.margin, self.outside_tol)
         self.cand_key = np.sort(self._key(self.pair_nodes[:self.n_cand, 0],
                                           self.pair_tri[:self.n_cand]))
@@ -305,20 +304,6 @@ class EffectContact(MembraneEffect):
         if not ok and _DEBUG:
             bad = key[self.cand_key[pos] != key] if len(self.cand_key) else key
             print("contact: untracked", [(int(b // self.n_layers), int(b % self.n_layers)) for b in bad])
-            for b in bad[:1]:
-                nd, ly = int(b // self.n_layers), int(b % self.n_layers)
-                for xx, nm in ((self.x_start, "start"), (x, "end")):
-                    for e in np.flatnonzero(self.tri_layer == ly):
-                        t = self.tris[e]
-                        e1, e2 = xx[t[1]] - xx[t[0]], xx[t[2]] - xx[t[0]]
-                        nrm = np.cross(e1, e2); nrm /= np.linalg.norm(nrm)
-                        w = xx[nd] - xx[t[0]]
-                        d = w @ nrm
-                        A = np.array([[e1 @ e1, e1 @ e2], [e1 @ e2, e2 @ e2]])
-                        b1, b2 = np.linalg.solve(A, [w @ e1, w @ e2])
-                        rr = np.linalg.norm(self.rest[nd] - self.rest[t].mean(0))
-                        if abs(d) < self.d0 + self.margin and min(b1, b2, 1 - b1 - b2) > -0.3:
-                            print(nm, e, f"d {d:.3e} b {1-b1-b2:.3f} {b1:.3f} {b2:.3f} rest {rr:.4f} nl {self.node_layer[nd]}")
         return ok
 
     def forces(self, ctx: EffectContext) -> None:
