@@ -67,6 +67,11 @@ class InflationMembraneSpec(FrozenSpec):
     deploy_pressure_Pa: PositiveFloat | None = Field(
         None, description="deployed when all ties released and gauge pressure reaches this (Pa); "
                           "default the tube's tie_release_pressure_Pa")
+    deploy_volume_fraction: float = Field(
+        0.97, gt=0.0, le=1.0,
+        description="deployed also needs the volume to reach this fraction of the straight "
+                    "(unfolded) tube's static volume at the deploy pressure: a tube that holds the "
+                    "pressure while still folded is not deployed (-)")
     stop_when_deployed: bool = Field(True, description="end the run at deployment")
     record_interval_s: PositiveFloat = Field(0.1, description="recorder cadence (s of sim time)")
     linear_solver: Literal["superlu", "superlu_colamd", "spsolve"] = Field(

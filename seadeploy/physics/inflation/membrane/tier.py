@@ -13,7 +13,9 @@ from seadeploy.effects import Effect
 from seadeploy.physics.inflation.base import InflationConditions, InflationResult, InflowSource
 from seadeploy.physics.inflation.membrane.spec import InflationMembraneSpec
 
-__all__ = ["InflationMembrane", "tube_mesh"]
+__all__ = ["InflationMembrane", "tube_mesh", "straight_tube_volume_m3"]
+
+_STRAIGHT: dict = {}
 
 
 def tube_mesh(tube, spec: InflationMembraneSpec):
@@ -23,6 +25,27 @@ def tube_mesh(tube, spec: InflationMembraneSpec):
     return mesh_bladder(tube.flat_width_m, tube.segments_m(), spec.element_size_m, fold=True,
                         layer_gap_m=spec.layer_gap_m, lens_m=spec.lens_m,
                         seal_m=spec.seal_length_m)
+
+
+def straight_tube_volume_m3(tube, spec: InflationMembraneSpec, pressure_Pa: float) -> float:
+    """Static volume of the tube laid out straight (no fold, ties released) under gauge
+    ``pressure_Pa``, at the spec's resolution and film law: what "fully deployed" holds.
+    Cached per (tube, resolution, smoothing, pressure)."""
+    from seadeploy.physics.inflation.membrane.builder import build_model
+    from seadeploy.physics.inflation.membrane.mesh import mesh_bladder
+    from seadeploy.physics.inflation.membrane.statics import solve_static
+
+    key = (tube.model_dump_json(), spec.element_size_m, spec.tension_field_smoothing, pressure_Pa)
+    if key not in _STRAIGHT:
+        mesh = mesh_bladder(tube.flat_width_m, (tube.length_m,), spec.element_size_m, fold=False,
+                            lens_m=0.1 * tube.flat_width_m, seal_m=spec.seal_length_m)
+        model = build_model(mesh, tube.film, wrinkling=True,
+                            smoothing_strain=spec.tension_field_smoothing)
+        r = solve_static(model, [pressure_Pa])
+        if not r.converged:
+            raise RuntimeError("static solve of the straight tube did not converge")
+        _STRAIGHT[key] = float(r.volumes_m3[0])
+    return _STRAIGHT[key]
 
 
 class InflationMembrane:
@@ -46,8 +69,11 @@ class InflationMembrane:
         if bad:
             raise ValueError(f"membrane tier does not support effects {sorted(map(str, bad))}")
         mesh = tube_mesh(tube, self.spec)
+        deploy_p = self.spec.deploy_pressure_Pa or tube.tie_release_pressure_Pa
+        v_deploy = (self.spec.deploy_volume_fraction * straight_tube_volume_m3(tube, self.spec, deploy_p)
+                    if mesh.ties else None)
         setup = RunSetup(tie_release_Pa=tube.tie_release_pressure_Pa,
-                         deploy_pressure_Pa=self.spec.deploy_pressure_Pa,
+                         deploy_pressure_Pa=self.spec.deploy_pressure_Pa, deploy_volume_m3=v_deploy,
                          added_mass_length_m=self.spec.added_mass_length_m or 0.5 * tube.radius_m,
                          seabed_depth_below_m=tube.radius_m)
         return run_inflation(mesh, tube.film, conditions, inflow, effects=frozenset(effects),
