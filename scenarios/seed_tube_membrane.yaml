@@ -12,6 +12,6 @@ tube:
   film: {thickness_m: 1.0e-5, density_kgpm3: 1130.0, youngs_modulus_Pa: 2.0e9, poisson_ratio: 0.37}
 inflow: {flow_m3ps: 3.0e-6, hold_working_pressure: true}
 duration_s: 20.0
-effects: [gravity, buoyancy, drag, added_mass, contact, wrinkling]
+effects: [hydrostatic, gravity, buoyancy, drag, added_mass, contact, wrinkling]
 fidelity:
   inflation: {model: membrane, element_size_m: 6.0e-3}
