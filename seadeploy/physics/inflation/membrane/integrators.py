@@ -78,7 +78,7 @@ class StepControl:
     pressure_tol_Pa: float = 1.0
     pressure_scale_Pa: float = 1.0e4
     line_search_max: int = 6
-    linear_solver: str = "superlu"
+    linear_solver: str = "ldl"
     merit_slack: float = 1.0
     predictor_fraction: float = 0.0
 
@@ -117,6 +117,8 @@ class ImplicitIntegrator:
         self.coupling: list = []
         self.vented = np.zeros(0, np.bool_)
         self.stats = StepStats()
+        self._step_token = 0
+        self._union_token = -1
         self.hydro = next((e for e in effects if hasattr(e, "bind")), None)
 
     # topology ---------------------------------------------------------------------
@@ -198,26 +200,49 @@ class ImplicitIntegrator:
         return rg, comp, m
 
     def _matrix(self):
-        """The bordered matrix: precomputed pattern plus the (changing) contact couplings."""
+        """The bordered matrix: precomputed pattern plus the contact couplings. The couplings'
+        node sets are frozen over a step (lagged contact pairs), so the union pattern and its
+        index maps are built once per step and each iteration only scatters values (explicit
+        zeros kept: the pattern, and a direct solver's analysis of it, stay fixed)."""
         pat = self.topo.pattern
-        A = pat.matrix(self.data)
         if not self.coupling:
-            return A
-        rows, cols, vals = [], [], []
-        fo = pat.free_of
+            return pat.matrix(self.data)
+        if self._union_token != self._step_token:
+            self._build_union()
+        vals = []
         for nodes, w, nrm, k in self.coupling:
-            dof = fo[(3 * nodes[:, :, None] + np.arange(3)).reshape(len(nodes), 12)]
             vv = (w[:, :, None] * nrm[:, None, :]).reshape(len(nodes), 12)
-            ok = dof >= 0
-            vv = np.where(ok, vv, 0.0)
-            dof = np.where(ok, dof, 0)
-            rows.append(np.repeat(dof, 12, axis=1).ravel())
-            cols.append(np.tile(dof, (1, 12)).ravel())
             kk = np.broadcast_to(np.asarray(k, float), (len(nodes),))[:, None, None]
             vals.append((kk * vv[:, :, None] * vv[:, None, :]).ravel())
-        C = sp.csc_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                          shape=A.shape)
-        return (A + C).tocsc()
+        v = np.concatenate(vals)[self._c_keep]
+        data = np.zeros(self._u_nnz)
+        data[self._pos_base] = self.data
+        data += np.bincount(self._pos_c, weights=v, minlength=self._u_nnz)
+        return sp.csc_matrix((data, self._u_indices, self._u_indptr), shape=(pat.n, pat.n))
+
+    def _build_union(self):
+        pat = self.topo.pattern
+        n = pat.n
+        fo = pat.free_of
+        rows, cols = [], []
+        for nodes, _w, _nrm, _k in self.coupling:
+            dof = fo[(3 * nodes[:, :, None] + np.arange(3)).reshape(len(nodes), 12)]
+            rows.append(np.repeat(dof, 12, axis=1).ravel())
+            cols.append(np.tile(dof, (1, 12)).ravel())
+        r = np.concatenate(rows)
+        c = np.concatenate(cols)
+        self._c_keep = np.flatnonzero((r >= 0) & (c >= 0))
+        ck = c[self._c_keep].astype(np.int64) * n + r[self._c_keep]
+        bcol = np.repeat(np.arange(n, dtype=np.int64), np.diff(pat.indptr))
+        bk = bcol * n + pat.indices
+        keys, inv = np.unique(np.concatenate([bk, ck]), return_inverse=True)
+        self._pos_base = inv[:len(bk)]
+        self._pos_c = inv[len(bk):]
+        self._u_nnz = len(keys)
+        self._u_indices = (keys % n).astype(np.int32)
+        self._u_indptr = np.zeros(n + 1, np.int32)
+        np.cumsum(np.bincount(keys // n, minlength=n), out=self._u_indptr[1:])
+        self._union_token = self._step_token
 
     def _merit(self, rf, rg, fscale, kref):
         a = float(np.max(np.abs(rf))) / fscale if rf.size else 0.0
@@ -245,6 +270,7 @@ class ImplicitIntegrator:
         if self.hydro is not None:
             self.hydro.bind(mdl.triangles, topo.tri_group, self.origin, topo.n_groups)
         self.effects.begin_step(st.x)
+        self._step_token += 1
         # start Newton from a damped velocity extrapolation (a full one after a snap-through of
         # slack film can land outside the convergence basin; the step is then cut, which shrinks
         # the extrapolation with it)

@@ -1,9 +1,16 @@
 """Pluggable sparse linear solvers for the (bordered) Newton systems.
 
-``LinearSolverSuperLU`` (default) factorises with SuperLU and the
-``MMD_AT_PLUS_A`` column ordering (measured fastest here for membrane
-patterns); ``LinearSolverSpsolve`` is scipy's one-shot ``spsolve`` for
-comparison. BLAS threads are pinned for the whole run (:func:`blas_pinned`, threadpoolctl) so
+``LinearSolverLDL`` (default) is QDLDL's sparse LDL^T (the factorisation inside
+OSQP): the bordered matrix is symmetric and quasi-definite (positive inertia
+block, non-positive pressure block), so it factors without pivoting, and the
+AMD ordering and symbolic analysis are kept while the sparsity pattern stays
+inside the one analysed -- each Newton iteration is then a numeric update only
+(measured 0.35 ms against SuperLU's 2.8 ms on a 930-unknown tube system). A
+solve whose residual is not at round-off (a zero or tiny pivot where the
+pressure stiffness makes the block indefinite) is redone with SuperLU.
+``LinearSolverSuperLU`` factorises with SuperLU and the ``MMD_AT_PLUS_A``
+column ordering (fastest of SuperLU's orderings for membrane patterns);
+``LinearSolverSpsolve`` is scipy's one-shot ``spsolve`` for comparison. BLAS threads are pinned for the whole run (:func:`blas_pinned`, threadpoolctl) so
 that solver work does not oversubscribe the cores shared with other processes.
 """
 
@@ -15,7 +22,8 @@ import numpy as np
 import scipy.sparse.linalg as spla
 from threadpoolctl import threadpool_limits
 
-__all__ = ["LinearSolverSuperLU", "LinearSolverSpsolve", "make_linear_solver", "blas_pinned"]
+__all__ = ["LinearSolverLDL", "LinearSolverSuperLU", "LinearSolverSpsolve", "make_linear_solver",
+           "blas_pinned"]
 
 
 def blas_pinned(threads: int = 1):
@@ -67,12 +75,91 @@ class LinearSolverSpsolve:
         return x
 
 
+class LinearSolverLDL:
+    """QDLDL LDL^T of the upper triangle, analysed once per sparsity pattern.
+
+    A matrix whose upper-triangle entries all lie in the analysed pattern is scattered into it
+    (zeros elsewhere) and refactored numerically; one with new entries (contact candidates
+    changing, a tie releasing) is analysed afresh on its own pattern (a pattern that only
+    grew would accumulate every contact pair ever seen, and its fill with them).
+    """
+
+    name = "ldl"
+
+    def __init__(self, residual_rtol: float = 1e-9):
+        import qdldl  # noqa: F401  (fail here, not mid-run, when it is missing)
+
+        self.rtol = residual_rtol
+        self.fallback = LinearSolverSuperLU("MMD_AT_PLUS_A")
+        self.n_factor = 0
+        self.n_analyse = 0
+        self.n_fallback = 0
+        self.time_s = 0.0
+        self._keys = None
+        self._solver = None
+        self._n = -1
+
+    def _upper(self, A):
+        A = A.tocsc()
+        n = A.shape[0]
+        col = np.repeat(np.arange(n, dtype=np.int64), np.diff(A.indptr))
+        row = A.indices.astype(np.int64)
+        up = row <= col
+        return n, col[up] * n + row[up], A.data[up]
+
+    def solve(self, A, b: np.ndarray) -> np.ndarray:
+        import qdldl
+        import scipy.sparse as sp
+
+        t0 = time.perf_counter()
+        A = A.tocsc()
+        A.sum_duplicates()
+        n, keys, vals = self._upper(A)
+        pos = None
+        if self._keys is not None and n == self._n:
+            pos = np.searchsorted(self._keys, keys)
+            pos_c = np.minimum(pos, len(self._keys) - 1)
+            if not np.array_equal(self._keys[pos_c], keys):
+                pos = None
+        if pos is None:
+            self._keys, self._n = keys, n
+            pos = np.arange(len(keys))
+            self._indices = (self._keys % n).astype(np.int32)
+            self._indptr = np.zeros(n + 1, np.int32)
+            np.cumsum(np.bincount(self._keys // n, minlength=n), out=self._indptr[1:])
+            self._solver = None
+        data = np.zeros(len(self._keys))
+        data[pos] = vals  # canonical CSC input: no duplicate entries
+        U = sp.csc_matrix((data, self._indices, self._indptr), shape=(n, n))
+        x = None
+        try:
+            if self._solver is None:
+                self._solver = qdldl.Solver(U, upper=True)
+                self.n_analyse += 1
+            else:
+                self._solver.update(U, upper=True)
+            x = self._solver.solve(b)
+            self.n_factor += 1
+        except (ValueError, RuntimeError):
+            self._solver = None
+        if x is None or not np.all(np.isfinite(x)) or (
+                np.linalg.norm(A @ x - b) > self.rtol * max(np.linalg.norm(b), 1e-300)):
+            self.n_fallback += 1
+            self.time_s += time.perf_counter() - t0
+            return self.fallback.solve(A, b)
+        self.time_s += time.perf_counter() - t0
+        return x
+
+
 def make_linear_solver(name: str):
-    """Solver by name: ``superlu`` (MMD_AT_PLUS_A), ``superlu_colamd``, ``spsolve``."""
+    """Solver by name: ``ldl`` (QDLDL, SuperLU fallback), ``superlu`` (MMD_AT_PLUS_A),
+    ``superlu_colamd``, ``spsolve``."""
+    if name == "ldl":
+        return LinearSolverLDL()
     if name == "superlu":
         return LinearSolverSuperLU("MMD_AT_PLUS_A")
     if name == "superlu_colamd":
         return LinearSolverSuperLU("COLAMD")
     if name == "spsolve":
         return LinearSolverSpsolve()
-    raise ValueError(f"unknown linear solver '{name}'; known: superlu, superlu_colamd, spsolve")
+    raise ValueError(f"unknown linear solver '{name}'; known: ldl, superlu, superlu_colamd, spsolve")

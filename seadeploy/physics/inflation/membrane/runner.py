@@ -321,7 +321,9 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
         peak_pressure_Pa=peak_p, sensor_positions_m=sensors,
         history=ChamberHistory(np.asarray(hist_t), hp, np.asarray(hist_v)))
     result.diagnostics = {"steps": steps, "linear_solves": integ.stats.linear_solves,
-                          "linear_solve_s": integ.solver.time_s, "pumped_kg": pumped,
+                          "linear_solve_s": integ.solver.time_s,
+                          "linear_analyses": getattr(integ.solver, "n_analyse", integ.solver.n_factor),
+                          "linear_fallbacks": getattr(integ.solver, "n_fallback", 0), "pumped_kg": pumped,
                           "leaked_kg": leaked, "initial_mass_kg": m_initial,
                           "vented_in_kg": vented_kg,
                           "pressure_work_J": work_p, "strain_energy_J": e_strain - e_strain0,

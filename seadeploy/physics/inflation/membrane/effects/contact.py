@@ -196,6 +196,7 @@ def contact_kernel(x, pair_nodes, pair_w, pair_n, d0, eps, k, g, active, stiff):
                                  + pair_n[q, 2] * x[na, 2])
         if d >= d0:
             active[q] = False
+            stiff[q] = 0.0
             continue
         active[q] = True
         e, f, kk = _penalty(d0 - d, k, eps)
@@ -313,11 +314,12 @@ class EffectContact(MembraneEffect):
         nc = self.n_cand
         e = contact_kernel(ctx.x, self.pair_nodes[:nc], self.pair_w[:nc], self.pair_n[:nc], self.d0,
                            self.eps, self.k, ctx.g, self.pair_active, self.pair_k)
-        act = np.flatnonzero(self.pair_active)
-        self.last_pairs = len(act)
-        if len(act):
-            ctx.coupling.append((self.pair_nodes[act], self.pair_w[act], self.pair_n[act],
-                                 self.pair_k[act]))
+        self.last_pairs = int(np.count_nonzero(self.pair_active))
+        if nc:
+            # every candidate of the step, inactive ones with zero stiffness: the tangent's
+            # sparsity pattern then stays fixed through the step (one symbolic analysis)
+            ctx.coupling.append((self.pair_nodes[:nc], self.pair_w[:nc], self.pair_n[:nc],
+                                 self.pair_k[:nc]))
         if self.z_bed is not None:
             e += seabed_kernel(ctx.x, self.z_bed, self.k, ctx.g, ctx.blocks, ctx.block_active)
         ctx.energy["contact"] = e
