@@ -21,7 +21,7 @@ class InflationMembraneSpec(FrozenSpec):
     dt_s: PositiveFloat = Field(1.0e-2, description="initial (implicit) or fixed (explicit) time step (s)")
     dt_min_s: PositiveFloat = Field(1.0e-7, description="smallest implicit step before the run fails (s)")
     dt_max_s: PositiveFloat = Field(5.0e-2, description="largest implicit step (s)")
-    newton_max_iter: PositiveInt = Field(12, description="Newton iterations per step before a cut (-)")
+    newton_max_iter: PositiveInt = Field(20, description="Newton iterations per step before a cut (-)")
     newton_merit_slack: PositiveFloat = Field(
         10.0, description="line search accepts a Newton step whose merit is up to this factor above "
                           "the last (non-monotone: a monotone search stalls on the near-incompressible "
