@@ -239,3 +239,11 @@ def test_energy_balance_when_pressurising_a_closed_chamber():
         errs[dt_max] = r.energy_balance_rel_error
     assert errs[0.01] < 0.02
     assert errs[0.01] < errs[0.05]
+
+
+def test_results_carry_per_effect_cost():
+    """The run reports the wall time spent in each effect it named, and only in those."""
+    r = _run(effects=UNDERWATER | {E.CONTACT}, t_end_s=0.05)
+    assert set(r.effect_cost_s) == {str(e) for e in UNDERWATER | {E.CONTACT}} - {str(E.WRINKLING)}
+    assert all(v >= 0.0 for v in r.effect_cost_s.values()) and r.effect_cost_s[str(E.CONTACT)] > 0.0
+    assert sum(r.effect_cost_s.values()) < r.wall_s

@@ -1,9 +1,10 @@
 """Seed tube 1 (REFERENCE §1) Z-folded in 3 segments, water-filled at 3 ml/s under water, on
 the full membrane tier.
 
-Marked ``perf``: one run takes minutes of wall time, beyond the default suite's budget; run
-with ``pytest -m perf tests/membrane/test_seed_tube.py``. tools/bench_membrane.py reports the
-same run's timing.
+Marked ``perf``: the two runs take ~2 and ~4 minutes; run with
+``pytest -m perf tests/membrane/test_seed_tube.py``. The default suite checks the 6 mm run
+through the shipped scene (``tests/pipeline/test_cli_outputs.py``, scenarios/seed_tube_membrane.yaml);
+tools/bench_membrane.py reports the 4.5 mm run's timing.
 
 The expected times come from outside the dynamic run: an independent *static* solve of the
 first chamber alone (its volume at the tie-release pressure, the "volume of the first
@@ -28,7 +29,7 @@ pytestmark = pytest.mark.perf
 Q = 3e-6
 
 
-@pytest.mark.parametrize("element_size_m", [6e-3])
+@pytest.mark.parametrize("element_size_m", [6e-3, 4.5e-3])
 def test_seed_tube_deploys_like_the_seed(element_size_m):
     tube = TubeSpec()
     spec = InflationMembraneSpec(element_size_m=element_size_m)

@@ -83,6 +83,14 @@ def test_shipped_scenario_runs(name, tmp_path):
         assert res["summary"]["deployed"] == res["summary"]["capsules"]
     elif res["scenario"]["scene"] == "anchor":
         assert res["anchor"]["installed"] and res["failure"] is None
+    elif name == "seed_tube_membrane":
+        # the seed's tube 1 on the membrane tier: deployed in 15-16 s +-10 % (REFERENCE 1), the first tie
+        # when the first chamber holds its static volume at the tie pressure (tests/membrane/test_seed_tube.py)
+        inf = res["inflation"]
+        assert inf["model"] == "membrane" and inf["deployed"] and inf["failure"] is None
+        assert 13.5 <= inf["deploy_time_s"] <= 17.6
+        assert len(inf["tie_release_times_s"]) == 2 and 2.9 < inf["tie_release_times_s"][0] < 3.6
+        assert inf["mass_balance_rel_error"] < 1e-9
     elif res["scenario"]["scene"] == "verification":
         v = res["verification"]
         # REFERENCE 3 tolerances: disk 1 % (Foppl-Hencky), cylinder 0.5 %, airbag 217 +- 3 mm

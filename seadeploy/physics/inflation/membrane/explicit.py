@@ -181,7 +181,8 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
         energy_balance_rel_error=None, peak_pressure_Pa=peak,
         sensor_positions_m=[np.mean(x[i], axis=0).tolist() for i in mesh.node_sets.values()],
         history=ChamberHistory(np.asarray(hist_t), np.asarray([h[:1] for h in hist_p]),
-                               np.zeros((len(hist_t), 1))))
+                               np.zeros((len(hist_t), 1))),
+        effect_cost_s=dict(eff.cost_s))
     res.diagnostics = {"steps": steps, "dt_s": dt, "dt_crit_s": dt_crit, "final_x_m": x,
                        "n_elements": len(tris)}
     return res

@@ -166,7 +166,7 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
 
     def leak_flow(p, out, dout):
         for e in leak_members:
-            e.flow_kgps(p, out, dout)
+            eff._timed(e, e.flow_kgps, p, out, dout)
 
     deploy_p = setup.deploy_pressure_Pa or spec.deploy_pressure_Pa or setup.tie_release_Pa
     m_initial = float(np.sum(mass_g))
@@ -319,7 +319,8 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
         max_deflection_m=float(np.max(disp)), newton_iterations=integ.stats.newton_iterations,
         step_cuts=cuts, mass_balance_rel_error=mass_err, energy_balance_rel_error=energy_err,
         peak_pressure_Pa=peak_p, sensor_positions_m=sensors,
-        history=ChamberHistory(np.asarray(hist_t), hp, np.asarray(hist_v)))
+        history=ChamberHistory(np.asarray(hist_t), hp, np.asarray(hist_v)),
+        effect_cost_s=dict(eff.cost_s))
     result.diagnostics = {"steps": steps, "linear_solves": integ.stats.linear_solves,
                           "linear_solve_s": integ.solver.time_s,
                           "linear_analyses": getattr(integ.solver, "n_analyse", integ.solver.n_factor),

@@ -10,6 +10,7 @@ checks their requirements. An absent effect is absent (never a zero kernel).
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -78,6 +79,13 @@ class EffectSet:
                 raise ValueError(f"effect '{m.effect}' requires {sorted(str(e) for e in missing)}; "
                                  "add it to the scene's effects")
         self.members = members
+        self.cost_s: dict[str, float] = {str(m.effect): 0.0 for m in members}
+
+    def _timed(self, m, fn, *args):
+        t0 = time.perf_counter()
+        out = fn(*args)
+        self.cost_s[str(m.effect)] += time.perf_counter() - t0
+        return out
 
     def __iter__(self):
         return iter(self.members)
@@ -92,15 +100,15 @@ class EffectSet:
 
     def begin_step(self, x):
         for m in self.members:
-            m.begin_step(x)
+            self._timed(m, m.begin_step, x)
 
     def accept(self, x) -> bool:
-        return all(m.accept(x) for m in self.members)
+        return all(self._timed(m, m.accept, x) for m in self.members)
 
     def forces(self, ctx):
         for m in self.members:
-            m.forces(ctx)
+            self._timed(m, m.forces, ctx)
 
     def flow(self, pressure_Pa, out, dout_dp):
         for m in self.members:
-            m.flow_kgps(pressure_Pa, out, dout_dp)
+            self._timed(m, m.flow_kgps, pressure_Pa, out, dout_dp)
