@@ -1,6 +1,8 @@
 """Regenerate docs/accuracy.md (table + plot) from the accuracy study of the seed-tube scene.
 
-Run: ``python tools/make_accuracy_doc.py [--scene scenarios/seed_tube.yaml] [--quick] [--repeats N]``.
+Run: ``python tools/make_accuracy_doc.py [--scene FILE] [--tiers lumped,membrane] [--quick] [--repeats N]``
+(the shipped page: ``--scene scenarios/seed_tube_membrane.yaml --tiers lumped,membrane --quick --repeats 1``,
+~20 minutes; ``--from-json docs/accuracy.json`` re-renders it without running).
 Writes docs/accuracy.{md,png,csv,json}. The same study is ``seadeploy study accuracy FILE --out DIR``.
 """
 
@@ -8,12 +10,14 @@ from __future__ import annotations
 
 import argparse
 import datetime
+import json
 import platform
+import sys
 from pathlib import Path
 
 from seadeploy.io import write_text_atomic
 from seadeploy.scenario.load import load_scenario
-from seadeploy.study.accuracy import default_ladder, recommend, run_study
+from seadeploy.study.accuracy import RungResult, StudyResult, default_ladder, recommend, run_study
 from seadeploy.study.report import write_study
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -23,17 +27,81 @@ def _f(v, fmt):
     return "-" if v is None else fmt.format(v)
 
 
+def _command(argv: list[str]) -> str:
+    """The command line that ran the study (a --from-json re-render names the study's own run)."""
+    out, skip = [], False
+    for a in argv:
+        if skip:
+            skip = False
+            continue
+        if a == "--from-json":
+            skip = True
+            continue
+        if not a.startswith("--from-json="):
+            out.append(a)
+    return " ".join(out)
+
+
+def _reading(study, scene) -> list[str]:
+    """What the table says, from its own numbers."""
+    lumped = [r for r in study.rungs if r.label.startswith("lumped")]
+    mem = [r for r in study.rungs if r.label.startswith("membrane") and r.deploy_time_s is not None]
+    out = ["Reading it:", ""]
+    if lumped:
+        out.append("- The lumped tier's deploy time is the same at every step (slack steps land on the fill "
+                   "event); its tie-release times converge at first order in the taut-phase step.")
+    if lumped and mem:
+        from seadeploy.payload.tube import TubeSpec
+        from seadeploy.physics.inflation.membrane.spec import InflationMembraneSpec
+        from seadeploy.physics.inflation.membrane.tier import straight_tube_volume_m3
+        from seadeploy.study.accuracy import study_inputs
+
+        tube, _c, inflow, _e, _t = study_inputs(scene)
+        tube = tube if isinstance(tube, TubeSpec) else TubeSpec()
+        ref = mem[-1]
+        h = ref.h if ref.h_name == "element_size_m" else InflationMembraneSpec().element_size_m
+        v_straight = straight_tube_volume_m3(tube, InflationMembraneSpec(element_size_m=h),
+                                             tube.tie_release_pressure_Pa)
+        v_round = sum(tube.chamber_volumes_m3())
+        dl = lumped[-1].deploy_time_s
+        out.append(
+            f"- Lumped against membrane: the lumped deploy time {dl:.2f} s is "
+            f"{100 * (dl / ref.deploy_time_s - 1):+.1f} % off the membrane reference {ref.deploy_time_s:.2f} s. "
+            f"The lumped tier fills each chamber to the round cylinder's volume ({v_round * 1e6:.1f} cm^3 in "
+            f"all); the membrane's seamed, clamped ends and fold ties pinch flat: its straight tube holds "
+            f"{v_straight * 1e6:.1f} cm^3 at the tie pressure (static solve at h = {h * 1e3:g} mm), and "
+            "the folds open only once the pressure overcomes them.")
+        ts = [r.deploy_time_s for r in mem]
+        out.append(
+            f"- Across the membrane rungs the deploy time spans {min(ts):.2f}-{max(ts):.2f} s "
+            f"({100 * (max(ts) / min(ts) - 1):.1f} %). Unfolding is path-dependent (each fold opens when the "
+            "pressure overcomes it, then the pressure drops while the opened length fills), so it does not "
+            "fall monotonically with h or dt and a fitted order of the membrane deploy time means little; "
+            "the integrators' own orders are verified on a smooth case "
+            "(tests/membrane/test_time_order.py: backward Euler 1, BDF2 2).")
+        w = [r.wall_s for r in mem]
+        out.append(f"- Cost: membrane rungs take {min(w):.0f}-{max(w):.0f} s of wall time against "
+                   f"{max(r.wall_s for r in lumped) * 1e3:.1f} ms for the lumped tier.")
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--scene", default=str(ROOT / "scenarios" / "seed_tube.yaml"))
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--repeats", type=int, default=2)
     ap.add_argument("--tiers", default="lumped")
+    ap.add_argument("--from-json", default=None,
+                    help="re-render the page from a saved study (docs/accuracy.json) instead of running it")
     args = ap.parse_args()
     scene = load_scenario(args.scene)
-    study = run_study(scene, rungs=default_ladder(quick=args.quick, tiers=tuple(args.tiers.split(","))),
-                      repeats=args.repeats,
-                      progress=lambda i, n, label: print(f"[{i}/{n}] {label}", flush=True))
+    if args.from_json:
+        d = json.loads(Path(args.from_json).read_text())
+        study = StudyResult(d["scene"], d["reference"], [RungResult(**r) for r in d["rungs"]], d["orders"])
+    else:
+        study = run_study(scene, rungs=default_ladder(quick=args.quick, tiers=tuple(args.tiers.split(","))),
+                          repeats=args.repeats,
+                          progress=lambda i, n, label: print(f"[{i}/{n}] {label}", flush=True))
     out = ROOT / "docs"
     write_study(study, out)
     lines = [
@@ -43,8 +111,8 @@ def main() -> None:
         f"Reference (finest rung): **{study.reference}**. Wall time is the median of {args.repeats} runs after a "
         "first (compile / cache-load) run, on this project's 2-core machine "
         f"({platform.processor() or platform.machine()}, {datetime.date.today().isoformat()}).",
-        "Regenerate with `python tools/make_accuracy_doc.py` (or `seadeploy study accuracy "
-        "scenarios/seed_tube.yaml --out DIR`).",
+        f"Regenerated by `python tools/make_accuracy_doc.py {_command(sys.argv[1:])}` "
+        "(the same study: `seadeploy study accuracy FILE --out DIR [--tiers lumped,membrane] [--quick]`).",
         "",
         "| rung | wall (s) | compile (s) | deploy (s) | deploy err (rel) | tie err (s) | sensor err (m) | "
         "peak p err (rel) | Newton | cuts | Pareto |",
@@ -63,13 +131,7 @@ def main() -> None:
     best = recommend(study, {"deploy_time_s": 0.02})
     lines += ["", f"Cheapest rung within 2 % deploy-time error: **{best.label if best else 'none'}**.", "",
               "![error vs wall time](accuracy.png)", "",
-              "Reading it: the lumped tier's deploy time is exact to round-off at every step (slack steps land on "
-              "the fill event), its tie-release times converge at first order in the taut-phase step.", "",
-              "Status of the membrane rungs (`--tiers lumped,membrane`): the membrane tier passes its static "
-              "verifications (disk, cylinder, airbag) and small dynamic tubes, but on the full seed tube at the "
-              "seed's resolution it does not yet deploy in acceptable time (about 100-250 s of wall per simulated "
-              "second, and a spurious burst at ~1.8 s in the last full run), so this table does not yet show the "
-              "lumped tier's error against the membrane tier.", ""]
+              *_reading(study, scene), ""]
     write_text_atomic(out / "accuracy.md", "\n".join(lines))
     print(f"wrote {out / 'accuracy.md'}")
 
