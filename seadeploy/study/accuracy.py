@@ -86,7 +86,8 @@ class StudyResult:
 def default_ladder(*, quick: bool = False, tiers=("lumped",)) -> list[Rung]:
     """Lumped at four time steps, then (when ``"membrane"`` is in ``tiers`` and the tier is available) the
     membrane tier at several element sizes and time steps, backward Euler beside BDF2; the last rung is the
-    reference. The membrane rungs are opt-in: on the full seed tube they do not yet complete in minutes."""
+    reference. The membrane rungs are opt-in: on the full seed tube each takes 1-4 minutes of wall time
+    (the quick ladder ~15-20 minutes in all)."""
     rungs = [Rung(f"lumped dt={dt:g}s", {"model": "lumped", "dt_s": dt}, "lumped dt", "dt_s", dt)
              for dt in ((4e-3, 2e-3, 1e-3) if quick else (8e-3, 4e-3, 2e-3, 1e-3))]
     if "lumped" not in tiers:

@@ -91,6 +91,13 @@ def test_shipped_scenario_runs(name, tmp_path):
         assert 13.5 <= inf["deploy_time_s"] <= 17.6
         assert len(inf["tie_release_times_s"]) == 2 and 2.9 < inf["tie_release_times_s"][0] < 3.6
         assert inf["mass_balance_rel_error"] < 1e-9
+        # the lumped tier on the same tube (scenarios/seed_tube.yaml) deploys later, within a stated bound:
+        # it fills round-cylinder chambers (49.8 cm^3) where the membrane's pinched ends and folds hold
+        # ~46 cm^3 (static straight tube at 4.5 mm, -8 %); measured +11.5 % at 4.5 mm, +13.6 % at 6 mm
+        q = tmp_path / "lumped.json"
+        assert main(["run", str(ROOT / "scenarios" / "seed_tube.yaml"), "--results", str(q)]) == 0
+        lumped = json.loads(q.read_text())["inflation"]
+        assert 0.0 < lumped["deploy_time_s"] / inf["deploy_time_s"] - 1.0 < 0.20
     elif res["scenario"]["scene"] == "verification":
         v = res["verification"]
         # REFERENCE 3 tolerances: disk 1 % (Foppl-Hencky), cylinder 0.5 %, airbag 217 +- 3 mm
