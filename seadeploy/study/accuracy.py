@@ -86,17 +86,18 @@ class StudyResult:
 def default_ladder(*, quick: bool = False, tiers=("lumped",)) -> list[Rung]:
     """Lumped at four time steps, then (when ``"membrane"`` is in ``tiers`` and the tier is available) the
     membrane tier at several element sizes and time steps, backward Euler beside BDF2; the last rung is the
-    reference. The membrane rungs are opt-in: on the full seed tube each takes 1-4 minutes of wall time
-    (the quick ladder ~15-20 minutes in all)."""
+    reference. The membrane rungs are opt-in: on the full seed tube each takes ~1-4 minutes of wall time
+    (the quick ladder, reference 6 mm, a few minutes in all; the full one, to 4.5 mm, longer)."""
     rungs = [Rung(f"lumped dt={dt:g}s", {"model": "lumped", "dt_s": dt}, "lumped dt", "dt_s", dt)
              for dt in ((4e-3, 2e-3, 1e-3) if quick else (8e-3, 4e-3, 2e-3, 1e-3))]
     if "lumped" not in tiers:
         rungs = []
     if "membrane" not in INFLATION_TIERS or "membrane" not in tiers:
         return rungs
-    sizes = (8e-3, 6e-3) if quick else (9e-3, 6.5e-3, 4.5e-3)
+    # quick: a few minutes on the seed tube (reference 6 mm); full: down to the seed's 4.5 mm
+    sizes = (8e-3, 7e-3) if quick else (9e-3, 6.5e-3, 4.5e-3)
     dts = (2e-2,) if quick else (4e-2, 2e-2, 1e-2)
-    fine_h, fine_dt = (4.5e-3, 1e-2) if not quick else (4.5e-3, 1e-2)
+    fine_h, fine_dt = (6e-3, 1e-2) if quick else (4.5e-3, 1e-2)
     for dt in dts:
         rungs.append(Rung(f"membrane bdf2 h={sizes[0] * 1e3:g}mm dt={dt:g}s",
                           {"model": "membrane", "integrator": "bdf2", "element_size_m": sizes[0], "dt_s": dt,
