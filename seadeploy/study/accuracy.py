@@ -2,8 +2,10 @@
 
 A *rung* is one inflation fidelity spec (lumped at a time step; membrane at an
 element size, time step and integrator). Each rung runs the scene's tube
-under the scene's conditions and inflow; the first run is timed separately
-(numba compile / cache load), then ``repeats`` runs give the median wall time.
+under the scene's conditions and inflow; a short first run (``WARMUP_S`` of
+simulated time) takes the numba compile / cache load and is timed separately,
+then ``repeats`` whole runs give the median wall time (``repeats = 0``: one
+run, compile included).
 The finest rung (the last one listed; by default the finest membrane rung when
 the membrane tier is available) is the reference. Errors are reported for the
 quantities users care about:
@@ -141,6 +143,9 @@ def study_inputs(scene):
     raise ValueError(f"the accuracy study runs inflation and mission scenes, not '{scene.scene}'")
 
 
+WARMUP_S = 0.05  # simulated seconds of the compile / cache-load run before the timed runs
+
+
 def _run_rung(rung: Rung, inputs, repeats: int) -> RungResult:
     from pydantic import TypeAdapter
 
@@ -150,16 +155,22 @@ def _run_rung(rung: Rung, inputs, repeats: int) -> RungResult:
     tier = inflation_tier(spec)
     tube, cond, inflow, effects, t_end = inputs
     eff = effects & tier.supported_effects
+    compile_s = 0.0
+    if repeats:
+        # compile / cache-load on a short run, then time whole runs (repeats x the full run, not 1 + repeats)
+        t0 = time.perf_counter()
+        tier.simulate(tube, cond, inflow, effects=eff, t_end_s=min(t_end, WARMUP_S))
+        compile_s = time.perf_counter() - t0
     walls = []
     res = None
-    for _ in range(1 + repeats):
+    for _ in range(max(repeats, 1)):
         t0 = time.perf_counter()
         res = tier.simulate(tube, cond, inflow, effects=eff, t_end_s=t_end)
         walls.append(time.perf_counter() - t0)
-    wall = statistics.median(walls[1:]) if repeats else walls[0]
+    wall = statistics.median(walls)
     return RungResult(
         label=rung.label, family=rung.family, model=spec.model, h_name=rung.h_name, h=rung.h,
-        compile_s=max(walls[0] - wall, 0.0), wall_s=wall, walls_s=walls, deploy_time_s=res.deploy_time_s,
+        compile_s=compile_s, wall_s=wall, walls_s=walls, deploy_time_s=res.deploy_time_s,
         tie_release_times_s=list(res.tie_release_times_s), peak_pressure_Pa=res.peak_pressure_Pa,
         sensor_positions_m=[list(map(float, p)) for p in res.sensor_positions_m],
         newton_iterations=res.newton_iterations, step_cuts=res.step_cuts, deployed=res.deployed,
