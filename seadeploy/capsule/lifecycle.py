@@ -26,7 +26,7 @@ from seadeploy.physics.inflation.base import InflationConditions, InflationResul
 from seadeploy.physics.inflation.inflow import InflowRegulated
 
 __all__ = ["CapsuleState", "CapsuleEvent", "CapsuleOutcome", "run_capsule", "InflationCache",
-           "inflation_conditions"]
+           "inflation_conditions", "place_sensors"]
 
 
 class CapsuleState(StrEnum):
@@ -112,9 +112,11 @@ class InflationCache:
         self.runs = 0
         self.lookups = 0
 
-    def get(self, key, compute):
+    def get(self, key, compute, *, fresh: bool = False):
+        """The result for ``key``; ``fresh`` runs ``compute`` even when it is stored (a recorded
+        capsule writes its frames while it runs) and stores it for the capsules after it."""
         self.lookups += 1
-        if key not in self._store:
+        if fresh or key not in self._store:
             self.runs += 1
             self._store[key] = compute()
         return self._store[key]
@@ -168,19 +170,36 @@ def run_capsule(world, plan, release: dict, *, cache: InflationCache, recorder=N
                                               record_inflation, entity)
     if res is None:
         return out
-    # sensors: tube frame (x along the tube, z up) -> world, laid along the heading from the landing point
     heading = plan.heading_deg + (float(heading_rng.normal(0.0, cap.heading_error_deg))
                                   if cap.heading_error_deg > 0 else 0.0)
     out.heading_deg = heading
-    h = math.radians(heading)
-    ex = np.array([math.sin(h), math.cos(h), 0.0])
-    ez = np.array([0.0, 0.0, 1.0])
-    base = np.array(out.landing_position_m)
-    nodes = np.asarray(res.sensor_positions_m, dtype=float)
-    for sens in cap.sensors:
-        p = points_at_arclength(nodes, sens.along_tube_m)[0] if len(nodes) >= 2 else np.zeros(3)
-        out.sensor_positions_m.append([float(v) for v in base + p[0] * ex + p[2] * ez])
+    out.sensor_positions_m = place_sensors(cap, res.sensor_positions_m, out.landing_position_m, heading)
     out.enter(CapsuleState.DEPLOYED, t_deployed, f"deployed at {res.final_pressure_Pa / 1e3:.0f} kPa")
+    return out
+
+
+def place_sensors(cap, set_positions_m, base_m, heading_deg: float) -> list[list[float]]:
+    """World positions of the capsule's sensors. ``set_positions_m`` are the tier's rigid sets in the
+    tube frame (origin at the inlet end, x along the tube, y to its left, z up); the tube is laid
+    from ``base_m`` along ``heading_deg`` (clockwise from north). A sensor ``along_tube_m`` from the
+    inlet sits between the sets by their rest arc length (inlet, ties, far end: a bent tube's
+    sensors stay on its film), or by arc length along the sets when they are not those."""
+    h = math.radians(heading_deg)
+    ex = np.array([math.sin(h), math.cos(h), 0.0])
+    ey = np.array([-math.cos(h), math.sin(h), 0.0])
+    ez = np.array([0.0, 0.0, 1.0])
+    base = np.asarray(base_m, dtype=float)
+    nodes = np.asarray(set_positions_m, dtype=float).reshape(-1, 3)
+    s_rest = np.cumsum((0.0,) + tuple(cap.tube.segments_m()))
+    out = []
+    for sens in cap.sensors:
+        if len(nodes) == len(s_rest):
+            p = np.array([np.interp(sens.along_tube_m, s_rest, nodes[:, k]) for k in range(3)])
+        elif len(nodes) >= 2:
+            p = points_at_arclength(nodes, sens.along_tube_m)[0]
+        else:
+            p = np.zeros(3)
+        out.append([float(v) for v in base + p[0] * ex + p[1] * ey + p[2] * ez])
     return out
 
 
@@ -197,7 +216,7 @@ def _inflate_placeholder(tier, out, cap, cond, eff, t_l, anch, cache, recorder, 
         return tier.simulate(tube, cond, inflow, effects=eff, t_end_s=t_end,
                              recorder=recorder if record_inflation else None, entity=entity)
 
-    res = compute() if record_inflation else cache.get((tier.spec, tube, cond, inflow, eff, t_end), compute)
+    res = cache.get((tier.spec, tube, cond, inflow, eff, t_end), compute, fresh=record_inflation)
     out.inflation = res
     if not res.deployed:
         out.fail(t_a + (res.simulated_s or 0.0), f"inflation: {res.failure or 'did not deploy'}")
@@ -249,7 +268,7 @@ def _anchor_and_inflate(world, tier, out, cap, cond, eff, t_l, anch, cache, reco
         return t_pump, res, ares
 
     key = ("pump_network", cap, soil, cond, eff, anch, tier.spec, circuit_leaks)
-    t_pump, res, ares = compute() if record_inflation else cache.get(key, compute)
+    t_pump, res, ares = cache.get(key, compute, fresh=record_inflation)
     out.enter(CapsuleState.ANCHORING, t_l + t_pump, f"pump on; caisson into {soil.kind}")
     out.enter(CapsuleState.INFLATING, t_l + t_pump, "caisson outflow fills the tube")
     out.inflation = res

@@ -21,6 +21,8 @@ def test_run_writes_results_and_recording(tmp_path, capsys):
     assert code == 0 and "deployed 12/12" in out
     res = json.loads(res_p.read_text())
     assert res["summary"]["deployed"] == 12
+    # flat seabed: the recorded first capsule's run is shared with the other eleven
+    assert res["summary"]["inflation_runs"] == 1 and res["summary"]["inflation_shared"] == 11
     ents = read_rrd(rrd_p)
     for path in ("/world/seabed", "/world/path", "/world/platform", "/world/capsules/landed", "/world/sensors",
                  "/world/capsules/c000/fall", "/plots/energy/used_j", "/plots/depth/platform_m"):
@@ -35,10 +37,16 @@ def test_run_writes_results_and_recording(tmp_path, capsys):
 
 def test_seed_flag_changes_the_draws(tmp_path):
     """--seed overrides the scenario's seed (navigation drift is drawn from it)."""
+    import yaml
+
+    from .conftest import on_lumped
+
+    scene = tmp_path / "udsn_lumped.yaml"  # the draws are the carrier's: the lumped tier keeps it quick
+    scene.write_text(yaml.safe_dump(on_lumped(yaml.safe_load((ROOT / "scenarios" / "udsn_transect.yaml").read_text()))))
     outs = []
     for seed in ("1", "2"):
         p = tmp_path / f"r{seed}.json"
-        assert main(["run", str(ROOT / "scenarios" / "udsn_transect.yaml"), "--results", str(p), "--seed", seed]) == 0
+        assert main(["run", str(scene), "--results", str(p), "--seed", seed]) == 0
         outs.append(json.loads(p.read_text())["capsules"][5]["landing_position_m"])
     assert outs[0] != outs[1]
 

@@ -81,8 +81,9 @@ class InflationResult:
     """What every tier returns (``None`` where a quantity does not apply to the tier).
 
     Pressures are gauge (over ambient). ``sensor_positions_m`` are the rigid
-    node sets' (sealing ends, connectors, hydrophones) final positions in the
-    tube frame: x along the tube from the inlet, z up from the lowest point.
+    node sets' (sealing end, fold-tie connectors, far end, in order along the
+    tube) final positions in the tube frame: origin at the inlet end, x along
+    the tube, y to its left, z up.
     """
 
     model: str

@@ -179,7 +179,7 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
         max_deflection_m=float(np.max(np.linalg.norm(x - mesh.x0_m, axis=1))), newton_iterations=0,
         step_cuts=0, mass_balance_rel_error=abs(m_final - (m_initial + pumped - leaked)) / max(m_final, 1e-300),
         energy_balance_rel_error=None, peak_pressure_Pa=peak,
-        sensor_positions_m=[np.mean(x[i], axis=0).tolist() for i in mesh.node_sets.values()],
+        sensor_positions_m=mesh.set_positions(x),
         history=ChamberHistory(np.asarray(hist_t), np.asarray([h[:1] for h in hist_p]),
                                np.zeros((len(hist_t), 1))),
         effect_cost_s=dict(eff.cost_s))

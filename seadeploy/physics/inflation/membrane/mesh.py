@@ -48,6 +48,8 @@ class MembraneMesh:
         layer (default: every node and triangle its own layer). The bladder's layers are
         its fold segments: the stacked layers of the Z-fold contact each other.
     element_size_m : nominal edge length.
+    origin_set : the node set whose centroid is the origin of reported set positions (the
+        bladder's sealing end: the tube frame of :class:`InflationResult`), or None.
     """
 
     rest_m: np.ndarray
@@ -63,6 +65,12 @@ class MembraneMesh:
     contact_ref_m: np.ndarray | None = None
     node_layer: np.ndarray | None = None
     tri_layer: np.ndarray | None = None
+    origin_set: str | None = None
+
+    def set_positions(self, x: np.ndarray) -> list[list[float]]:
+        """Centroid of each node set at positions ``x``, from the origin set's centroid."""
+        o = np.mean(x[self.node_sets[self.origin_set]], axis=0) if self.origin_set else np.zeros(3)
+        return [(np.mean(x[i], axis=0) - o).tolist() for i in self.node_sets.values()]
 
     @property
     def n_nodes(self) -> int:
@@ -375,11 +383,17 @@ def mesh_bladder(flat_width_m: float, segments_m: tuple[float, ...], element_siz
         tie_ch.append((k, k + 1))
     axis = np.tile([1.0, 0.0, 0.0], (len(tris), 1))
     far = np.unique(np.r_[idx_top[-1], idx_bot[-1]])
+    # rigid sets in order along the tube: sealing end, the tie lines (connectors), far end
+    sets = {"inlet_end": np.unique(np.r_[idx_top[0], idx_bot[0]])}
+    for k, t in enumerate(ties_s):
+        i = int(np.argmin(np.abs(s_lines - t)))
+        sets[f"tie_{k + 1}"] = np.unique(np.r_[idx_top[i], idx_bot[i]])
+    sets["far_end"] = far
     # contact is between the stacked layers of the fold: exclude by distance along the tube
     # only (the two sheets of one chamber, the seams and the tie lines never contact)
     cref = np.c_[rest[:, 0], np.zeros(n_nodes), np.zeros(n_nodes)]
     return MembraneMesh(rest, x0, tris, chamber, fixed, axis, element_size_m,
-                        node_sets={"inlet_end": inlet, "far_end": far},
+                        node_sets=sets, origin_set="inlet_end",
                         ties=tuple(ties), tie_chambers=tuple(tie_ch), contact_ref_m=cref,
                         node_layer=seg.astype(np.int64), tri_layer=chamber.copy())
 

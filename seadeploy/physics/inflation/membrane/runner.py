@@ -308,7 +308,7 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
     rhs = (e_strain - e_strain0) + ke + diss + (pot - (pot0 or 0.0))
     energy_err = abs(lhs - rhs) / max(abs(lhs), abs(rhs), 1e-300)
     disp = np.linalg.norm(st.x - mesh.x0_m, axis=1)
-    sensors = [np.mean(st.x[idx], axis=0).tolist() for idx in mesh.node_sets.values()]
+    sensors = mesh.set_positions(st.x)
     hp = np.asarray(hist_p)
     result = InflationResult(
         model="membrane", deployed=deployed, failure=failure, deploy_time_s=deploy_t,
