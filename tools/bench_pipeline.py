@@ -1,6 +1,6 @@
 """Benchmark: wall time of the shipped UDSN mission and of a 100-capsule variant.
 
-Run: ``python tools/bench_pipeline.py [--repeats 3]``. Prints the median wall time
+Run: ``python tools/bench_pipeline.py [--repeats 3] [--inflation scene|lumped|membrane]``. Prints the median wall time
 of each case (after one warm-up run). The 100-capsule variant is flown twice:
 on a flat seabed (identical capsules share one inflation+anchoring run) and on
 a sloping grid seabed (every capsule lands at its own depth: no sharing).
@@ -49,8 +49,19 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--n", type=int, default=100)
+    ap.add_argument("--inflation", default="scene",
+                    help="inflation tier of every capsule: scene (as shipped), lumped, or membrane (8 mm "
+                         "elements, 20 ms steps: ~30 s per distinct capsule)")
     args = ap.parse_args()
     base = yaml.safe_load((ROOT / "scenarios" / "udsn_transect.yaml").read_text())
+    if args.inflation != "scene":
+        from seadeploy.scenario.checks import with_inflation_tier
+
+        spec = ({"model": "lumped"} if args.inflation == "lumped"
+                else {"model": "membrane", "element_size_m": 8e-3, "dt_s": 2e-2, "dt_max_s": 2e-2}
+                if args.inflation == "membrane"
+                else {"model": args.inflation})
+        with_inflation_tier(base, spec)
     cases = [("udsn_transect (12 capsules)", base),
              (f"{args.n} capsules, flat seabed", _variant(base, args.n, sloping=False)),
              (f"{args.n} capsules, sloping seabed", _variant(base, args.n, sloping=True))]

@@ -14,7 +14,7 @@ from seadeploy.physics.inflation.fidelity import INFLATION_TIERS
 from seadeploy.platforms.kinematics import TrackError
 from seadeploy.scenario.errors import ScenarioError
 
-__all__ = ["check_scene", "check_tier_effects", "tier_supports", "capability_table"]
+__all__ = ["check_scene", "check_tier_effects", "tier_supports", "capability_table", "with_inflation_tier"]
 
 
 def tier_supports() -> dict[str, dict[str, frozenset[Effect]]]:
@@ -24,6 +24,21 @@ def tier_supports() -> dict[str, dict[str, frozenset[Effect]]]:
         "inflation": {n: f().supported_effects for n, f in INFLATION_TIERS.items()},
         "anchoring": {n: c.supported_effects for n, c in ANCHORING_TIERS.items()},
     }
+
+
+def with_inflation_tier(data: dict, inflation: dict) -> dict:
+    """A mission mapping (changed in place and returned) with every capsule on the ``inflation``
+    tier and the effects that none of its chosen tiers models dropped (e.g. the membrane's
+    contact and wrinkling when ``{model: lumped}``)."""
+    sup = tier_supports()
+    fid = data.setdefault("fidelity", {})
+    fid["inflation"] = dict(inflation)
+    fid.pop("inflation_overrides", None)
+    keep = set(sup["inflation"][inflation["model"]])
+    keep |= sup["descent"][fid.get("descent", {}).get("model", "terminal")]
+    keep |= sup["anchoring"][fid.get("anchoring", {}).get("model", "pump_network")]
+    data["effects"] = [e for e in data.get("effects", []) if Effect(e) in keep]
+    return data
 
 
 def capability_table() -> str:

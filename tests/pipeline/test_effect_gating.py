@@ -27,7 +27,8 @@ def test_omitted_effect_is_never_evaluated(udsn_dict, monkeypatch, effect, tier)
     if effect == Effect.ADDED_MASS and tier == "terminal":
         pytest.skip("the terminal tier has no added mass")
     udsn_dict["payload"]["count"] = 2
-    udsn_dict["fidelity"] = {"descent": {"model": tier}, "anchoring": {"model": "placeholder"}}
+    udsn_dict["fidelity"] = {"descent": {"model": tier}, "inflation": {"model": "lumped"},
+                             "anchoring": {"model": "placeholder"}}
     effects = {"gravity", "drag", "buoyancy", "current", "hydrostatic"} | ({"added_mass"} if tier == "dynamic"
                                                                           else set())
     udsn_dict["effects"] = sorted(effects - {effect.value})
@@ -42,7 +43,8 @@ def test_omitted_effect_is_never_evaluated(udsn_dict, monkeypatch, effect, tier)
 def test_named_effect_is_evaluated(udsn_dict, monkeypatch, effect):
     """The converse: when the scene names the effect its term runs (the gating test can fail)."""
     udsn_dict["payload"]["count"] = 1
-    udsn_dict["fidelity"] = {"descent": {"model": "dynamic"}, "anchoring": {"model": "placeholder"}}
+    udsn_dict["fidelity"] = {"descent": {"model": "dynamic"}, "inflation": {"model": "lumped"},
+                             "anchoring": {"model": "placeholder"}}
     udsn_dict["effects"] = ["gravity", "drag", "buoyancy", "current", "hydrostatic", "added_mass"]
     scene = parse_scenario(udsn_dict)
     for mod, name in TERMS[effect]:

@@ -10,12 +10,14 @@ import yaml
 from seadeploy.mission.run import run_mission
 from seadeploy.scenario.load import parse_scenario
 
+from .conftest import on_lumped
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture
 def uicsa_dict():
-    return copy.deepcopy(yaml.safe_load((ROOT / "scenarios" / "uicsa_coprime.yaml").read_text()))
+    return on_lumped(copy.deepcopy(yaml.safe_load((ROOT / "scenarios" / "uicsa_coprime.yaml").read_text())))
 
 
 def test_uicsa_ideal_deployment_reproduces_the_coprime_layout(uicsa_dict):
