@@ -98,23 +98,30 @@ class LinearSolverLDL:
         self._keys = None
         self._solver = None
         self._n = -1
+        self._src = None
+        self._src_map = None
+        self._U = None
 
-    def _upper(self, A):
-        A = A.tocsc()
+    def _map(self, A):
+        """Where each stored upper-triangle entry of ``A`` goes in the analysed pattern (a new
+        analysis when it does not fit), cached on ``A``'s index arrays: within a step the
+        assembler hands over the same pattern arrays every iteration, so this runs once."""
+        src = (A.format, A.indptr, A.indices)
+        c = self._src
+        if c is not None and c[0] == src[0] and (
+                (c[1] is src[1] and c[2] is src[2])
+                or (len(c[1]) == len(src[1]) and len(c[2]) == len(src[2])
+                    and np.array_equal(c[1], src[1]) and np.array_equal(c[2], src[2]))):
+            return self._src_map
+        # stored entries as (column, row) of a CSC matrix; a CSR matrix's arrays read as CSC are
+        # its transpose, the same matrix for the symmetric systems solved here (the residual
+        # check below uses A itself)
         n = A.shape[0]
-        col = np.repeat(np.arange(n, dtype=np.int64), np.diff(A.indptr))
-        row = A.indices.astype(np.int64)
-        up = row <= col
-        return n, col[up] * n + row[up], A.data[up]
-
-    def solve(self, A, b: np.ndarray) -> np.ndarray:
-        import qdldl
-        import scipy.sparse as sp
-
-        t0 = time.perf_counter()
-        A = A.tocsc()
-        A.sum_duplicates()
-        n, keys, vals = self._upper(A)
+        major = np.repeat(np.arange(n, dtype=np.int64), np.diff(A.indptr))
+        minor = A.indices.astype(np.int64)
+        up = np.flatnonzero(minor <= major)
+        keys = major[up] * n + minor[up]
+        canonical = bool(np.all(keys[1:] > keys[:-1]))  # sorted, no duplicates (the assembler's)
         pos = None
         if self._keys is not None and n == self._n:
             pos = np.searchsorted(self._keys, keys)
@@ -122,22 +129,42 @@ class LinearSolverLDL:
             if not np.array_equal(self._keys[pos_c], keys):
                 pos = None
         if pos is None:
-            self._keys, self._n = keys, n
-            pos = np.arange(len(keys))
-            self._indices = (self._keys % n).astype(np.int32)
+            canon = keys if canonical else np.unique(keys)
+            pos = np.arange(len(keys)) if canonical else np.searchsorted(canon, keys)
+            self._keys, self._n = canon, n
+            self._indices = (canon % n).astype(np.int32)
             self._indptr = np.zeros(n + 1, np.int32)
-            np.cumsum(np.bincount(self._keys // n, minlength=n), out=self._indptr[1:])
+            np.cumsum(np.bincount(canon // n, minlength=n), out=self._indptr[1:])
+            self._U = None
             self._solver = None
-        data = np.zeros(len(self._keys))
-        data[pos] = vals  # canonical CSC input: no duplicate entries
-        U = sp.csc_matrix((data, self._indices, self._indptr), shape=(n, n))
+        self._src = src
+        self._src_map = (up, pos, not canonical)
+        return self._src_map
+
+    def solve(self, A, b: np.ndarray) -> np.ndarray:
+        import qdldl
+        import scipy.sparse as sp
+
+        t0 = time.perf_counter()
+        if A.format not in ("csc", "csr"):
+            A = A.tocsc()
+        up, pos, dup = self._map(A)
+        if self._U is None:
+            self._U = sp.csc_matrix((np.zeros(len(self._keys)), self._indices, self._indptr),
+                                    shape=(self._n, self._n))
+        data = self._U.data
+        if dup:  # duplicate entries (a non-canonical input) add up
+            data[:] = np.bincount(pos, weights=A.data[up], minlength=len(self._keys))
+        else:
+            data[:] = 0.0
+            data[pos] = A.data[up]
         x = None
         try:
             if self._solver is None:
-                self._solver = qdldl.Solver(U, upper=True)
+                self._solver = qdldl.Solver(self._U, upper=True)
                 self.n_analyse += 1
             else:
-                self._solver.update(U, upper=True)
+                self._solver.update(self._U, upper=True)
             x = self._solver.solve(b)
             self.n_factor += 1
         except (ValueError, RuntimeError):
