@@ -304,8 +304,17 @@ class ImplicitIntegrator:
             base_diag = self.data[pat.diag_pos].copy()
             dmean = float(np.mean(np.abs(base_diag))) if base_diag.size else 1.0
             accepted = False
+            # the full Newton step's trial also assembles the matrix (it is accepted most of the
+            # time, and then the next iteration needs no second evaluation at the same point);
+            # ``mat_at_x`` says whether the assembled matrix is still the one at x
+            mat_at_x = True
+            trial_matrix = False
             # Newton step; if its line search fails, Levenberg-Marquardt damped retries
             for mu in (0.0, 1e-3, 1e-2, 1e-1, 1.0):
+                if not mat_at_x:  # a rejected full-step trial overwrote it: back to x
+                    self._residual(x, p, x_hat, x_hat_v, alpha, m_pred, dm_dp, None, dt, en, True)
+                    base_diag = self.data[pat.diag_pos].copy()
+                    mat_at_x = True
                 self.data[pat.diag_pos] = base_diag + mu * dmean
                 sol = self.solver.solve(self._matrix(), rhs)
                 stats.linear_solves += 1
@@ -314,12 +323,14 @@ class ImplicitIntegrator:
                 du = sol[:pat.n_free]
                 dp = sol[pat.n_free:] * Ps
                 lam = 1.0
-                for _ in range(ctl.line_search_max):
+                for ls in range(ctl.line_search_max):
                     xt = x.copy()
                     xt[fmask] += lam * du[fo[fmask]]
                     pt = p + lam * dp
+                    trial_matrix = ls == 0 and mu == 0.0
                     rg_t, comp_t, m_t = self._residual(xt, pt, x_hat, x_hat_v, alpha, m_pred,
-                                                       dm_dp, None, dt, en, False)
+                                                       dm_dp, None, dt, en, trial_matrix)
+                    mat_at_x = mat_at_x and not trial_matrix
                     phi_t = self._merit(self.rf, rg_t, fscale, kref)
                     if np.isfinite(phi_t) and (phi_t < phi * ctl.merit_slack or phi_t < 1e-3):
                         accepted = True
@@ -327,7 +338,8 @@ class ImplicitIntegrator:
                     lam *= 0.5
                 if accepted:
                     break
-            self.data[pat.diag_pos] = base_diag
+            if mat_at_x:
+                self.data[pat.diag_pos] = base_diag
             if not accepted:
                 stats.message = f"line search failed (merit {phi:.3g}), also with damping"
                 return False, None, en
@@ -347,8 +359,11 @@ class ImplicitIntegrator:
                 ok = True
                 m = m_t
                 break
-            rg, comp, m = self._residual(x, p, x_hat, x_hat_v, alpha, m_pred, dm_dp, None, dt, en,
-                                         True)
+            if trial_matrix:  # the accepted full step assembled everything at the new x
+                rg, comp, m = rg_t, comp_t, m_t
+            else:
+                rg, comp, m = self._residual(x, p, x_hat, x_hat_v, alpha, m_pred, dm_dp, None, dt,
+                                             en, True)
             phi = self._merit(self.rf, rg, fscale, kref)
         if not ok:
             stats.message = (f"Newton did not converge in {ctl.newton_max_iter} iterations "
