@@ -146,6 +146,26 @@ def scatter_node_blocks(data, node_pos, blocks, active):
 
 
 @njit(cache=True)
+def scatter_couplings(data, pos, w, nrm, k):
+    """Add pair couplings ``k (v v^T)`` with ``v[3a + c] = w[p, a] nrm[p, c]`` (four nodes per
+    pair, 12 DOFs) at ``pos[p, 12 i + j]`` (negative: a fixed DOF, dropped)."""
+    vv = np.empty(12)
+    for p in range(w.shape[0]):
+        kp = k[p]
+        if kp == 0.0:
+            continue
+        for a in range(4):
+            for c in range(3):
+                vv[3 * a + c] = w[p, a] * nrm[p, c]
+        for i in range(12):
+            vi = kp * vv[i]
+            for j in range(12):
+                q = pos[p, 12 * i + j]
+                if q >= 0:
+                    data[q] += vi * vv[j]
+
+
+@njit(cache=True)
 def gather_free(gnode, free_of, out):
     """Sum node vectors (n, 3) into the free-DOF vector ``out`` (zeroed here)."""
     out[:] = 0.0

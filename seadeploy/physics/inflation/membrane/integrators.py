@@ -31,6 +31,7 @@ import scipy.sparse as sp
 
 from seadeploy.physics.inflation.membrane.assembly import (
     gather_free,
+    scatter_couplings,
     scatter_diag,
     scatter_elements,
     scatter_node_blocks,
@@ -119,6 +120,7 @@ class ImplicitIntegrator:
         self.stats = StepStats()
         self._step_token = 0
         self._union_token = -1
+        self._pos_pairs: list = []
         self.hydro = next((e for e in effects if hasattr(e, "bind")), None)
 
     # topology ---------------------------------------------------------------------
@@ -207,18 +209,18 @@ class ImplicitIntegrator:
         pat = self.topo.pattern
         if not self.coupling:
             return pat.matrix(self.data)
-        if self._union_token != self._step_token:
+        if self._union_token != self._step_token or len(self.coupling) != len(self._pos_pairs) or any(
+                len(c[0]) != len(q) for c, q in zip(self.coupling, self._pos_pairs)):
             self._build_union()
-        vals = []
-        for nodes, w, nrm, k in self.coupling:
-            vv = (w[:, :, None] * nrm[:, None, :]).reshape(len(nodes), 12)
-            kk = np.broadcast_to(np.asarray(k, float), (len(nodes),))[:, None, None]
-            vals.append((kk * vv[:, :, None] * vv[:, None, :]).ravel())
-        v = np.concatenate(vals)[self._c_keep]
-        data = np.zeros(self._u_nnz)
+        A = self._u_mat
+        data = A.data
+        data[:] = 0.0
         data[self._pos_base] = self.data
-        data += np.bincount(self._pos_c, weights=v, minlength=self._u_nnz)
-        return sp.csc_matrix((data, self._u_indices, self._u_indptr), shape=(pat.n, pat.n))
+        for (nodes, w, nrm, k), pos in zip(self.coupling, self._pos_pairs):
+            kk = np.ascontiguousarray(np.broadcast_to(np.asarray(k, float), (len(nodes),)))
+            scatter_couplings(data, pos, np.ascontiguousarray(w, dtype=float),
+                              np.ascontiguousarray(nrm, dtype=float), kk)
+        return A
 
     def _build_union(self):
         pat = self.topo.pattern
@@ -237,11 +239,18 @@ class ImplicitIntegrator:
         bk = bcol * n + pat.indices
         keys, inv = np.unique(np.concatenate([bk, ck]), return_inverse=True)
         self._pos_base = inv[:len(bk)]
-        self._pos_c = inv[len(bk):]
-        self._u_nnz = len(keys)
-        self._u_indices = (keys % n).astype(np.int32)
-        self._u_indptr = np.zeros(n + 1, np.int32)
-        np.cumsum(np.bincount(keys // n, minlength=n), out=self._u_indptr[1:])
+        pos_full = np.full(len(r), -1, np.int64)
+        pos_full[self._c_keep] = inv[len(bk):]
+        self._pos_pairs = []
+        o = 0
+        for nodes, _w, _nrm, _k in self.coupling:
+            self._pos_pairs.append(pos_full[o:o + 144 * len(nodes)].reshape(len(nodes), 144))
+            o += 144 * len(nodes)
+        u_nnz = len(keys)
+        indices = (keys % n).astype(np.int32)
+        indptr = np.zeros(n + 1, np.int32)
+        np.cumsum(np.bincount(keys // n, minlength=n), out=indptr[1:])
+        self._u_mat = sp.csc_matrix((np.zeros(u_nnz), indices, indptr), shape=(n, n))
         self._union_token = self._step_token
 
     def _merit(self, rf, rg, fscale, kref):
