@@ -104,6 +104,14 @@ def _reading(study, scene) -> list[str]:
                 + ", ".join(f"{100 * _reach_m(r):.1f}" for r in mem if _reach_m(r) is not None)
                 + " cm): inflated, but its axis still folded. The lumped tier lays it straight, so the "
                 "sensor error column mostly measures that.")
+        pen = [(r.label, r.penetrated_faces) for r in study.rungs if r.penetrated_faces]
+        if pen:
+            out.append(
+                "- Self-penetration at the end of the run (faces whose outer side lies inside the tube, "
+                "`inflation.penetrated_faces`): " + ", ".join(f"{lab}: {n}" for lab, n in pen)
+                + ". Layer-to-layer contact is node-to-face: film passes through film near the folds "
+                "(where contact is excluded by rest distance) and the layers then lock each other "
+                "folded. Runs without contact unfold straight.")
         w = [r.wall_s for r in mem]
         out.append(f"- Cost: membrane rungs take {min(w):.0f}-{max(w):.0f} s of wall time against "
                    f"{max(r.wall_s for r in lumped) * 1e3:.1f} ms for the lumped tier.")

@@ -71,6 +71,7 @@ class RungResult:
     failure: str | None
     errors: dict[str, float | None] = field(default_factory=dict)
     pareto: bool = False
+    penetrated_faces: int | None = None  # membrane: film through film at the end of the run
 
 
 @dataclass
@@ -174,7 +175,7 @@ def _run_rung(rung: Rung, inputs, repeats: int) -> RungResult:
         tie_release_times_s=list(res.tie_release_times_s), peak_pressure_Pa=res.peak_pressure_Pa,
         sensor_positions_m=[list(map(float, p)) for p in res.sensor_positions_m],
         newton_iterations=res.newton_iterations, step_cuts=res.step_cuts, deployed=res.deployed,
-        failure=res.failure)
+        failure=res.failure, penetrated_faces=res.penetrated_faces)
 
 
 def _errors(r: RungResult, ref: RungResult) -> dict[str, float | None]:

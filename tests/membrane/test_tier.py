@@ -33,3 +33,4 @@ def test_tier_protocol_and_results_keys():
     assert REQUIRED <= set(d)
     assert d["model"] == "membrane" and d["simulated_s"] > 0.04
     assert d["mass_balance_rel_error"] < 1e-9
+    assert d["penetrated_faces"] == 0  # the packed Z-fold starts with its layers apart

@@ -104,6 +104,9 @@ class InflationResult:
     peak_pressure_Pa: float | None = None
     sensor_positions_m: list[list[float]] = field(default_factory=list)
     effect_cost_s: dict[str, float] = field(default_factory=dict)
+    # membrane: faces whose outer side ended inside the structure (film passed through film:
+    # layers locked into each other); 0 for a clean run, None where not applicable
+    penetrated_faces: int | None = None
     history: ChamberHistory | None = None
 
     def to_dict(self, *, with_history: bool = False) -> dict:

@@ -21,6 +21,7 @@ from seadeploy.physics.inflation.base import ChamberHistory, InflationResult
 from seadeploy.physics.inflation.membrane.builder import build_topology
 from seadeploy.physics.inflation.membrane.effects.base import EffectContext
 from seadeploy.physics.inflation.membrane.energy import membrane_eval
+from seadeploy.physics.inflation.membrane.penetration import penetrated_faces
 from seadeploy.physics.inflation.membrane.volume import (
     group_centroids,
     group_volume_grads,
@@ -182,7 +183,7 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
         sensor_positions_m=mesh.set_positions(x),
         history=ChamberHistory(np.asarray(hist_t), np.asarray([h[:1] for h in hist_p]),
                                np.zeros((len(hist_t), 1))),
-        effect_cost_s=dict(eff.cost_s))
+        effect_cost_s=dict(eff.cost_s), penetrated_faces=penetrated_faces(x, mesh.triangles))
     res.diagnostics = {"steps": steps, "dt_s": dt, "dt_crit_s": dt_crit, "final_x_m": x,
                        "n_elements": len(tris)}
     return res

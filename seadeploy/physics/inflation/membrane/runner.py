@@ -37,6 +37,7 @@ from seadeploy.physics.inflation.membrane.integrators import (
 )
 from seadeploy.physics.inflation.membrane.linsolve import blas_pinned
 from seadeploy.physics.inflation.membrane.mesh import MembraneMesh
+from seadeploy.physics.inflation.membrane.penetration import penetrated_faces
 from seadeploy.physics.inflation.membrane.spec import InflationMembraneSpec
 
 __all__ = ["run_inflation", "build_effects", "make_fluid", "SUPPORTED_EFFECTS", "RunSetup"]
@@ -320,7 +321,7 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
         step_cuts=cuts, mass_balance_rel_error=mass_err, energy_balance_rel_error=energy_err,
         peak_pressure_Pa=peak_p, sensor_positions_m=sensors,
         history=ChamberHistory(np.asarray(hist_t), hp, np.asarray(hist_v)),
-        effect_cost_s=dict(eff.cost_s))
+        effect_cost_s=dict(eff.cost_s), penetrated_faces=penetrated_faces(st.x, mesh.triangles))
     result.diagnostics = {"steps": steps, "linear_solves": integ.stats.linear_solves,
                           "linear_solve_s": integ.solver.time_s,
                           "linear_analyses": getattr(integ.solver, "n_analyse", integ.solver.n_factor),
