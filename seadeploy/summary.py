@@ -12,6 +12,16 @@ def _f(v, fmt="{:.2f}"):
     return "-" if v is None else fmt.format(v)
 
 
+def _warn_penetration(c: Console, inflations: list[dict]) -> None:
+    """Say so when a membrane inflation ended with film through film (its shape is then suspect)."""
+    pen = [i.get("penetrated_faces") for i in inflations]
+    bad = [n for n in pen if n]
+    if bad:
+        c.print(f"[yellow]warning[/yellow]: {len(bad)} inflation run(s) ended with film through film "
+                f"(penetrated_faces up to {max(bad)}): the layers may hold each other folded, so the final "
+                "shape and sensor positions are suspect (node-to-face layer contact; README, Inflation)")
+
+
 def print_summary(results: dict, console: Console | None = None) -> None:
     c = console or Console()
     sc = results["scenario"]
@@ -24,6 +34,7 @@ def print_summary(results: dict, console: Console | None = None) -> None:
                 continue
             t.add_row(k, str(v if not isinstance(v, float) else f"{v:.6g}"))
         c.print(t)
+        _warn_penetration(c, [inf])
         c.print(f"wall time {results['timing']['wall_s']:.3f} s")
         return
     if sc["scene"] == "verification":
@@ -67,6 +78,7 @@ def print_summary(results: dict, console: Console | None = None) -> None:
             f"inflation: {results['fidelity']['inflation']} ({s['inflation_runs']} run(s), "
             f"{s['inflation_shared']} shared); anchoring: {results['fidelity']['anchoring']}"
             + (" (not modelled)" if results["fidelity"]["anchoring"] == "placeholder" else ""))
+    _warn_penetration(c, [cap["inflation"] or {} for cap in results["capsules"]])
     if "network" in results:
         n = results["network"]
         c.print(f"network: {n.get('node_count')} nodes, coverage {n.get('coverage_area_m2', 0) / 1e6:.3f} km^2, "
