@@ -109,9 +109,9 @@ def _reading(study, scene) -> list[str]:
             out.append(
                 "- Self-penetration at the end of the run (faces whose outer side lies inside the tube, "
                 "`inflation.penetrated_faces`): " + ", ".join(f"{lab}: {n}" for lab, n in pen)
-                + ". Layer-to-layer contact is node-to-face: film passes through film near the folds "
-                "(where contact is excluded by rest distance) and the layers then lock each other "
-                "folded. Runs without contact unfold straight.")
+                + ". Layer-to-layer contact is node-to-face: crumpled slack film crosses edge through face "
+                "between nodes that all keep their distance, and the layers then lock each other "
+                "folded. Runs without the contact effect unfold straight (README, Inflation).")
         w = [r.wall_s for r in mem]
         out.append(f"- Cost: membrane rungs take {min(w):.0f}-{max(w):.0f} s of wall time against "
                    f"{max(r.wall_s for r in lumped) * 1e3:.1f} ms for the lumped tier.")
