@@ -1,7 +1,10 @@
 """The membrane tier against the InflationTier protocol and the results contract (issue 3)."""
 
+import math
 import subprocess
 import sys
+
+import pytest
 
 from seadeploy.effects import Effect
 from seadeploy.payload.tube import TubeSpec
@@ -34,3 +37,8 @@ def test_tier_protocol_and_results_keys():
     assert d["model"] == "membrane" and d["simulated_s"] > 0.04
     assert d["mass_balance_rel_error"] < 1e-9
     assert d["penetrated_faces"] == 0  # the packed Z-fold starts with its layers apart
+    # packed Z-fold of the default tube (segments 50, 70, 70 mm): the far end lies back above the first
+    # segment at 50 - 70 + 70 = 50 mm from the inlet, two layer gaps up; not unfolded yet
+    segs = TubeSpec().segments_m()
+    assert d["extension_m"] == pytest.approx(math.hypot(segs[0] - segs[1] + segs[2], 2e-3), abs=1.5e-3)
+    assert d["unfolded_time_s"] is None

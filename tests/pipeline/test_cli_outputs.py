@@ -99,6 +99,8 @@ def test_shipped_scenario_runs(name, tmp_path):
         assert 13.5 <= inf["deploy_time_s"] <= 17.6
         assert len(inf["tie_release_times_s"]) == 2 and 2.9 < inf["tie_release_times_s"][0] < 3.6
         assert inf["mass_balance_rel_error"] < 1e-9
+        # the shape is reported with it: the far end between the packed fold's 5 cm and the tube's length
+        assert 0.04 < inf["extension_m"] <= 0.19 * 1.1 and inf["penetrated_faces"] is not None
         # the lumped tier on the same tube (scenarios/seed_tube.yaml) deploys later, within a stated bound:
         # it fills round-cylinder chambers (49.8 cm^3) where the membrane's pinched ends and folds hold
         # ~46 cm^3 (static straight tube at 4.5 mm, -8 %); measured +11.5 % at 4.5 mm, +13.6 % at 6 mm

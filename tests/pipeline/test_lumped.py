@@ -32,6 +32,8 @@ def test_seed_tube_tie_release_and_deploy_time():
     assert r.deploy_time_s == pytest.approx(A * 0.19 / Q, rel=2e-3)
     assert 15.0 * 0.9 <= r.deploy_time_s <= 16.0 * 1.1
     assert r.deployed and r.final_pressure_Pa == pytest.approx(tube.working_pressure_Pa, rel=1e-2)
+    # the filled hinged segments lie straight: the far end one tube length out, unfolded at deployment
+    assert r.extension_m == pytest.approx(0.19, rel=1e-9) and r.unfolded_time_s == r.deploy_time_s
 
 
 def test_tube_compliance_closed_form():

@@ -26,6 +26,7 @@ __all__ = [
     "InflationResult",
     "InflationTier",
     "ChamberHistory",
+    "UNFOLDED_FRACTION",
 ]
 
 
@@ -76,6 +77,9 @@ class ChamberHistory:
     volume_m3: np.ndarray
 
 
+UNFOLDED_FRACTION = 0.9  # far end this fraction of the tube length from the inlet: unfolded
+
+
 @dataclass
 class InflationResult:
     """What every tier returns (``None`` where a quantity does not apply to the tier).
@@ -107,6 +111,10 @@ class InflationResult:
     # membrane: faces whose outer side ended inside the structure (film passed through film:
     # layers locked into each other); 0 for a clean run, None where not applicable
     penetrated_faces: int | None = None
+    # straight-line distance from the inlet end to the far end at the end of the run, and the first
+    # time it reached the tier's unfolded fraction of the tube length (None: never, or no shape)
+    extension_m: float | None = None
+    unfolded_time_s: float | None = None
     history: ChamberHistory | None = None
 
     def to_dict(self, *, with_history: bool = False) -> dict:

@@ -29,7 +29,12 @@ from pydantic import Field, PositiveFloat
 
 from seadeploy.effects import Effect
 from seadeploy.geometry import points_at_arclength
-from seadeploy.physics.inflation.base import ChamberHistory, InflationConditions, InflationResult
+from seadeploy.physics.inflation.base import (
+    UNFOLDED_FRACTION,
+    ChamberHistory,
+    InflationConditions,
+    InflationResult,
+)
 from seadeploy.specs import FrozenSpec
 
 __all__ = ["InflationLumpedSpec", "InflationLumped", "tube_bulk_modulus_Pa", "hinge_polyline"]
@@ -201,6 +206,7 @@ class InflationLumped:
         f_final = fills(fluid, p)
         poly = hinge_polyline(segs, np.minimum(f_final, 1.0))
         sensors = points_at_arclength(poly, np.cumsum((0.0,) + tuple(segs))).tolist()
+        reach = float(np.linalg.norm(np.subtract(sensors[-1], sensors[0])))
         hist = ChamberHistory(np.array(times), np.array(pres), np.array(vols))
         if recorder is not None:
             for j in range(n):
@@ -225,4 +231,8 @@ class InflationLumped:
             peak_pressure_Pa=peak,
             sensor_positions_m=sensors,
             history=hist,
+            # the hinged segments lie straight once filled: unfolded when deployed, if straight by then
+            extension_m=reach,
+            unfolded_time_s=(deploy_t if deploy_t is not None and failure is None
+                             and reach >= UNFOLDED_FRACTION * sum(segs) else None),
         )

@@ -195,6 +195,14 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
     taut_since = None
     _record(recorder, entity, st, integ, mesh, force=True)
     next_rec += spec.record_interval_s
+    ends = (mesh.node_sets.get("inlet_end"), mesh.node_sets.get("far_end"))
+    ends = ends if ends[0] is not None and ends[1] is not None else None
+    length_m = float(np.ptp(mesh.rest_m[:, 0])) if ends is not None else 0.0
+
+    def reach_m(x):
+        return float(np.linalg.norm(np.mean(x[ends[1]], axis=0) - np.mean(x[ends[0]], axis=0)))
+
+    unfolded_t = None
     while st.t_s < t_end_s - 1e-12 and steps < spec.max_steps:
         h = min(dt, t_end_s - st.t_s)
         inlet_g = topo.chamber_group[setup.inlet_chamber]
@@ -289,6 +297,8 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
                 deploy_t = st.t_s
         else:
             taut_since = None
+        if ends is not None and unfolded_t is None and reach_m(st.x) >= spec.unfolded_fraction * length_m:
+            unfolded_t = st.t_s
         ch_v = _chamber_volumes(integ, st.x)
         hist_t.append(st.t_s)
         hist_p.append(st.pressure_Pa[topo.chamber_group].copy())
@@ -321,7 +331,8 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
         step_cuts=cuts, mass_balance_rel_error=mass_err, energy_balance_rel_error=energy_err,
         peak_pressure_Pa=peak_p, sensor_positions_m=sensors,
         history=ChamberHistory(np.asarray(hist_t), hp, np.asarray(hist_v)),
-        effect_cost_s=dict(eff.cost_s), penetrated_faces=penetrated_faces(st.x, mesh.triangles))
+        effect_cost_s=dict(eff.cost_s), penetrated_faces=penetrated_faces(st.x, mesh.triangles),
+        extension_m=reach_m(st.x) if ends is not None else None, unfolded_time_s=unfolded_t)
     result.diagnostics = {"steps": steps, "linear_solves": integ.stats.linear_solves,
                           "linear_solve_s": integ.solver.time_s,
                           "linear_analyses": getattr(integ.solver, "n_analyse", integ.solver.n_factor),

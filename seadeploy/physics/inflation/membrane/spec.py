@@ -72,6 +72,10 @@ class InflationMembraneSpec(FrozenSpec):
         description="deployed also needs the volume to reach this fraction of the straight "
                     "(unfolded) tube's static volume at the deploy pressure: a tube that holds the "
                     "pressure while still folded is not deployed (-)")
+    unfolded_fraction: float = Field(
+        0.9, gt=0.0, le=1.0,
+        description="the tube counts as unfolded (results: unfolded_time_s) once its far end is this "
+                    "fraction of the tube's length from the inlet end, in a straight line (-)")
     stop_when_deployed: bool = Field(True, description="end the run at deployment")
     record_interval_s: PositiveFloat = Field(0.1, description="recorder cadence (s of sim time)")
     linear_solver: Literal["ldl", "superlu", "superlu_colamd", "spsolve"] = Field(
