@@ -104,6 +104,10 @@ def _reading(study, scene) -> list[str]:
                 + ", ".join(f"{100 * _reach_m(r):.1f}" for r in mem if _reach_m(r) is not None)
                 + " cm): inflated, but its axis still folded. The lumped tier lays it straight, so the "
                 "sensor error column mostly measures that.")
+        unf = [(r.label, r.unfolded_time_s) for r in mem if r.unfolded_time_s is not None]
+        out.append("- Unfolded (far end at 90 % of the tube length from the inlet, `inflation.unfolded_time_s`): "
+                   + (", ".join(f"{lab} at {t:.2f} s" for lab, t in unf) if unf else
+                      "no membrane rung, within its run (each ends at deployment)") + ".")
         pen = [(r.label, r.penetrated_faces) for r in study.rungs if r.penetrated_faces]
         if pen:
             out.append(

@@ -72,6 +72,8 @@ class RungResult:
     errors: dict[str, float | None] = field(default_factory=dict)
     pareto: bool = False
     penetrated_faces: int | None = None  # membrane: film through film at the end of the run
+    extension_m: float | None = None  # inlet to far end at the end of the run
+    unfolded_time_s: float | None = None  # far end first 0.9 of the tube length out
 
 
 @dataclass
@@ -175,7 +177,8 @@ def _run_rung(rung: Rung, inputs, repeats: int) -> RungResult:
         tie_release_times_s=list(res.tie_release_times_s), peak_pressure_Pa=res.peak_pressure_Pa,
         sensor_positions_m=[list(map(float, p)) for p in res.sensor_positions_m],
         newton_iterations=res.newton_iterations, step_cuts=res.step_cuts, deployed=res.deployed,
-        failure=res.failure, penetrated_faces=res.penetrated_faces)
+        failure=res.failure, penetrated_faces=res.penetrated_faces, extension_m=res.extension_m,
+        unfolded_time_s=res.unfolded_time_s)
 
 
 def _errors(r: RungResult, ref: RungResult) -> dict[str, float | None]:
