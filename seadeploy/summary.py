@@ -17,7 +17,7 @@ def _warn_penetration(c: Console, inflations: list[dict]) -> None:
     pen = [i.get("penetrated_faces") for i in inflations]
     bad = [n for n in pen if n]
     if bad:
-        c.print(f"[yellow]warning[/yellow]: {len(bad)} inflation run(s) ended with film through film "
+        c.print(f"[yellow]warning[/yellow]: {len(bad)} inflation(s) ended with film through film "
                 f"(penetrated_faces up to {max(bad)}): the layers may hold each other folded, so the final "
                 "shape and sensor positions are suspect (node-to-face layer contact; README, Inflation)")
 

@@ -92,6 +92,8 @@ def bench_seed(t_end_s: float, element_size_m: float):
     print(f"steps {d['steps']}, Newton {r.newton_iterations}, cuts {r.step_cuts}, "
           f"linear solve {d['linear_solve_s']:.2f} s, mass err {r.mass_balance_rel_error:.2e}, "
           f"energy err {r.energy_balance_rel_error:.3g}")
+    print(f"far end {r.extension_m:.4f} m from the inlet, unfolded at {r.unfolded_time_s}, "
+          f"penetrated faces {r.penetrated_faces}")
 
 
 def bench_explicit(t_end_s: float = 0.02):
