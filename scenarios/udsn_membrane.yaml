@@ -1,7 +1,7 @@
 # The udsn_transect mission with 10 capsules whose tubes inflate on the full membrane /
 # control-volume tier (8 mm elements). On the flat seabed the capsules land alike, so the
 # deterministic inflation + anchoring run is shared (~30 s in all); on a sloping seabed each
-# capsule would run its own (~40-60 s each).
+# capsule would run its own (~25 s each).
 scene: mission
 name: udsn_membrane
 description: Bluefin-12D drops 10 UDSN capsules 100 m apart; every tube inflates on the membrane tier.
