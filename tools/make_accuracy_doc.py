@@ -15,8 +15,6 @@ import platform
 import sys
 from pathlib import Path
 
-import numpy as np
-
 from seadeploy.io import write_text_atomic
 from seadeploy.scenario.load import load_scenario
 from seadeploy.study.accuracy import RungResult, StudyResult, default_ladder, recommend, run_study
@@ -42,12 +40,6 @@ def _command(argv: list[str]) -> str:
         if not a.startswith("--from-json="):
             out.append(a)
     return " ".join(out)
-
-
-def _reach_m(r) -> float | None:
-    """Straight-line distance from the inlet to the far end at the end of a rung's run."""
-    p = r.sensor_positions_m
-    return float(np.linalg.norm(np.subtract(p[-1], p[0]))) if p and len(p) >= 2 else None
 
 
 def _reading(study, scene) -> list[str]:
@@ -89,19 +81,19 @@ def _reading(study, scene) -> list[str]:
             "(tests/membrane/test_time_order.py: backward Euler 1, BDF2 2).")
         stuck = [r for r in study.rungs if r.label.startswith("membrane") and r.deploy_time_s is None]
         for r in stuck:
-            reach = _reach_m(r)
+            reach = r.extension_m
             out.append(
                 f"- {r.label} did not deploy: its ties released at "
                 f"{', '.join(f'{t:.2f}' for t in r.tie_release_times_s)} s, the pressure rose to "
                 f"{r.peak_pressure_Pa / 1e3:.0f} kPa, and the tube stayed folded below the deploy volume "
                 f"to the end of the run (far end {100 * reach:.1f} cm from the inlet)."
                 if reach is not None else f"- {r.label} did not deploy.")
-        reach = _reach_m(ref)
+        reach = ref.extension_m
         if reach is not None:
             out.append(
                 f"- Shape: 'deployed' is judged by volume and pressure; at that moment the reference's far end is "
                 f"{100 * reach:.1f} cm from the inlet of the {100 * tube.length_m:.0f} cm tube (rungs: "
-                + ", ".join(f"{100 * _reach_m(r):.1f}" for r in mem if _reach_m(r) is not None)
+                + ", ".join(f"{100 * r.extension_m:.1f}" for r in mem if r.extension_m is not None)
                 + " cm): inflated, but its axis still folded. The lumped tier lays it straight, so the "
                 "sensor error column mostly measures that.")
         unf = [(r.label, r.unfolded_time_s) for r in mem if r.unfolded_time_s is not None]

@@ -377,18 +377,15 @@ def mesh_bladder(flat_width_m: float, segments_m: tuple[float, ...], element_siz
     fixed[inlet] = True
     ties = []
     tie_ch = []
-    for k, t in enumerate(ties_s):
-        i = int(np.argmin(np.abs(s_lines - t)))
-        ties.append(np.c_[idx_top[i, 1:-1], idx_bot[i, 1:-1]])
-        tie_ch.append((k, k + 1))
-    axis = np.tile([1.0, 0.0, 0.0], (len(tris), 1))
-    far = np.unique(np.r_[idx_top[-1], idx_bot[-1]])
     # rigid sets in order along the tube: sealing end, the tie lines (connectors), far end
     sets = {"inlet_end": np.unique(np.r_[idx_top[0], idx_bot[0]])}
     for k, t in enumerate(ties_s):
         i = int(np.argmin(np.abs(s_lines - t)))
+        ties.append(np.c_[idx_top[i, 1:-1], idx_bot[i, 1:-1]])
+        tie_ch.append((k, k + 1))
         sets[f"tie_{k + 1}"] = np.unique(np.r_[idx_top[i], idx_bot[i]])
-    sets["far_end"] = far
+    sets["far_end"] = np.unique(np.r_[idx_top[-1], idx_bot[-1]])
+    axis = np.tile([1.0, 0.0, 0.0], (len(tris), 1))
     # contact is between the stacked layers of the fold: exclude by distance along the tube
     # only (the two sheets of one chamber, the seams and the tie lines never contact)
     cref = np.c_[rest[:, 0], np.zeros(n_nodes), np.zeros(n_nodes)]

@@ -17,7 +17,7 @@ from numba import njit
 
 __all__ = ["penetrated_faces", "MAX_TRIANGLES"]
 
-MAX_TRIANGLES = 20_000  # O(m^2) solid angles; larger meshes are not probed
+MAX_TRIANGLES = 5_000  # O(m^2) solid angles (~0.5 s at this size, once per run); larger: not probed
 
 
 @njit(cache=True)

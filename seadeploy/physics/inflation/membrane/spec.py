@@ -6,6 +6,7 @@ from typing import Literal
 
 from pydantic import Field, NonNegativeFloat, PositiveFloat, PositiveInt
 
+from seadeploy.physics.inflation.base import UNFOLDED_FRACTION
 from seadeploy.specs import FrozenSpec
 
 __all__ = ["InflationMembraneSpec"]
@@ -73,7 +74,7 @@ class InflationMembraneSpec(FrozenSpec):
                     "(unfolded) tube's static volume at the deploy pressure: a tube that holds the "
                     "pressure while still folded is not deployed (-)")
     unfolded_fraction: float = Field(
-        0.9, gt=0.0, le=1.0,
+        UNFOLDED_FRACTION, gt=0.0, le=1.0,
         description="the tube counts as unfolded (results: unfolded_time_s) once its far end is this "
                     "fraction of the tube's length from the inlet end, in a straight line (-)")
     stop_when_deployed: bool = Field(True, description="end the run at deployment")
