@@ -83,7 +83,7 @@ def test_fill_conserves_mass_and_releases_tie_when_chamber_full():
 KERNELS = [
     ("seadeploy.physics.inflation.membrane.effects.drag", "drag_kernel", E.DRAG),
     ("seadeploy.physics.inflation.membrane.effects.drag", "current_kernel", E.CURRENT),
-    ("seadeploy.physics.inflation.membrane.effects.contact", "contact_kernel", E.CONTACT),
+    ("seadeploy.physics.inflation.membrane.effects.barrier", "barrier_kernel", E.CONTACT),
     ("seadeploy.physics.inflation.membrane.effects.body", "added_mass_kernel", E.ADDED_MASS),
     ("seadeploy.physics.inflation.membrane.effects.fluid_terms", "hydrostatic_kernel", E.HYDROSTATIC),
     ("seadeploy.physics.inflation.membrane.effects.fluid_terms", "leakage_kernel", E.LEAKAGE),

@@ -285,7 +285,8 @@ class ImplicitIntegrator:
         # the extrapolation with it)
         x = st.x.copy()
         if ctl.predictor_fraction > 0.0:
-            x = x + (ctl.predictor_fraction * dt) * st.v
+            dx = (ctl.predictor_fraction * dt) * st.v
+            x = x + min(1.0, self.effects.max_step(st.x, dx)) * dx
         p = st.pressure_Pa.copy()
         fo = pat.free_of.reshape(-1, 3)
         fmask = fo >= 0
@@ -331,7 +332,12 @@ class ImplicitIntegrator:
                     continue
                 du = sol[:pat.n_free]
                 dp = sol[pat.n_free:] * Ps
-                lam = 1.0
+                dx_full = np.zeros_like(x)
+                dx_full[fmask] = du[fo[fmask]]
+                # never past a contact (barrier contact: the step's conservative time of impact)
+                lam = min(1.0, self.effects.max_step(x, dx_full))
+                if lam <= 1e-12:
+                    continue
                 for ls in range(ctl.line_search_max):
                     xt = x.copy()
                     xt[fmask] += lam * du[fo[fmask]]

@@ -20,6 +20,7 @@ from seadeploy.physics.inflation.base import ChamberHistory, InflationConditions
 from seadeploy.physics.inflation.membrane.builder import build_model
 from seadeploy.physics.inflation.membrane.effects import (
     EffectAddedMass,
+    EffectBarrierContact,
     EffectBuoyancy,
     EffectContact,
     EffectCurrent,
@@ -102,10 +103,19 @@ def build_effects(names: frozenset, model, cond: InflationConditions, spec: Infl
         ref = mesh.contact_ref_m if mesh.contact_ref_m is not None else mesh.rest_m
         z_bed = (float(np.min(mesh.x0_m[:, 2])) - setup.seabed_depth_below_m
                  - 0.5 * spec.contact_thickness_m) if cond.on_seabed else None
-        out.append(EffectContact(mesh.triangles, ref, stiffness_N_per_m=k,
-                                 thickness_m=spec.contact_thickness_m,
-                                 exclude_m=1.5 * mesh.element_size_m, seabed_z_m=z_bed,
-                                 node_layer=mesh.node_layer, tri_layer=mesh.tri_layer))
+        if spec.contact_model == "barrier":
+            kappa = (spec.contact_barrier_pressure_Pa * float(np.mean(model.node_area_m2))
+                     / spec.contact_thickness_m)
+            out.append(EffectBarrierContact(mesh.triangles, ref, kappa_N_per_m=kappa,
+                                            dhat_m=spec.contact_thickness_m,
+                                            exclude_m=1.5 * mesh.element_size_m, seabed_z_m=z_bed,
+                                            seabed_stiffness_N_per_m=k, node_layer=mesh.node_layer,
+                                            tri_layer=mesh.tri_layer))
+        else:
+            out.append(EffectContact(mesh.triangles, ref, stiffness_N_per_m=k,
+                                     thickness_m=spec.contact_thickness_m,
+                                     exclude_m=1.5 * mesh.element_size_m, seabed_z_m=z_bed,
+                                     node_layer=mesh.node_layer, tri_layer=mesh.tri_layer))
     if Effect.HYDROSTATIC in names:
         out.append(EffectHydrostatic(fluid.rho_kgpm3 - rho_w, g0))
     if Effect.LEAKAGE in names:

@@ -43,8 +43,18 @@ class InflationMembraneSpec(FrozenSpec):
     fluid_bulk_modulus_Pa: PositiveFloat | None = Field(
         None, description="bulk modulus of the linear fluid (Pa); default the in-situ seawater value")
     gas_gamma: PositiveFloat = Field(1.4, description="ratio of specific heats, adiabatic gas (-)")
+    contact_model: Literal["barrier", "penalty"] = Field(
+        "barrier", description="layer contact: barrier (point-triangle and edge-edge log barrier "
+                               "within contact_thickness_m, steps limited by continuous collision "
+                               "detection: film cannot pass through film) or penalty (seed eqs. "
+                               "2.16-2.17, node to triangle: crumpled film can pass between nodes)")
+    contact_barrier_pressure_Pa: PositiveFloat = Field(
+        1.0e4, description="barrier stiffness as a pressure: kappa = this x mean node area / "
+                           "contact thickness; layers pressed together at this pressure settle at "
+                           "about half the contact thickness (Pa)")
     contact_stiffness_factor: PositiveFloat = Field(
-        0.1, description="penalty scale f_s in k = f_s K A / max diagonal (seed eq. 2.17) (-)")
+        0.1, description="penalty scale f_s in k = f_s K A / max diagonal (seed eq. 2.17; the "
+                           "penalty contact and the seabed) (-)")
     contact_thickness_m: PositiveFloat = Field(
         1.0e-4, description="contact thickness: gap below which layers repel (m)")
     layer_gap_m: PositiveFloat = Field(1.0e-3, description="Z-fold layer spacing in the packed state (m)")

@@ -1,5 +1,6 @@
 """Membrane-tier effects: one object, one kernel each (see :mod:`.base`)."""
 
+from seadeploy.physics.inflation.membrane.effects.barrier import EffectBarrierContact
 from seadeploy.physics.inflation.membrane.effects.base import (
     EffectContext,
     EffectSet,
@@ -19,4 +20,4 @@ from seadeploy.physics.inflation.membrane.effects.fluid_terms import (
 
 __all__ = ["EffectContext", "EffectSet", "MembraneEffect", "EffectAddedMass", "EffectBuoyancy",
            "EffectGravity", "EffectContact", "EffectCurrent", "EffectDrag", "EffectHydrostatic",
-           "EffectLeakage"]
+           "EffectLeakage", "EffectBarrierContact"]

@@ -61,6 +61,11 @@ class MembraneEffect:
         """Whether a converged step's end state is consistent with the frozen state."""
         return True
 
+    def max_step(self, x: np.ndarray, dx: np.ndarray) -> float:
+        """Largest fraction (<= 1) of the motion ``dx`` from ``x`` the effect admits (a contact
+        that must not be crossed); 1 for every other effect."""
+        return 1.0
+
     def forces(self, ctx: EffectContext) -> None:
         """Add residual and tangent terms (force effects)."""
 
@@ -104,6 +109,9 @@ class EffectSet:
 
     def accept(self, x) -> bool:
         return all(self._timed(m, m.accept, x) for m in self.members)
+
+    def max_step(self, x, dx) -> float:
+        return min((self._timed(m, m.max_step, x, dx) for m in self.members), default=1.0)
 
     def forces(self, ctx):
         for m in self.members:

@@ -1,0 +1,289 @@
+"""Barrier contact between layers that film cannot pass through (IPC-style: Li et al.,
+"Incremental Potential Contact", SIGGRAPH 2020), with the seabed plane as a penalty.
+
+Every point-triangle and edge-edge pair of primitives in different layers (the
+same exclusions as the penalty contact: rest distance, own layer, shared nodes)
+whose distance ``d`` is below ``dhat`` carries the barrier
+
+    b(d) = -kappa (d - dhat)^2 ln(d / dhat)        (0 < d < dhat; zero beyond)
+
+which is C2 at ``dhat`` and grows without bound as ``d -> 0``. Its gradient uses
+the exact closest points (:mod:`..proximity`); its tangent is the Gauss-Newton
+part ``b''(d) v v^T`` (``v = w (x) n``), positive semi-definite (the dropped term
+``b'(d)/d w w^T (x) (I - n n^T)`` is negative: what a projection to PSD removes).
+Newton may therefore never step across a surface: :meth:`max_step` limits each
+step (the predictor and every line search) to the conservative time of impact of
+all pairs that the step's swept boxes bring together (additive CCD). With the
+steps kept apart and the barrier infinite at contact, no film crosses film -- the
+property the penalty contact, whose node-to-face pairs cannot see an edge passing
+through a face, does not have.
+
+Pairs are tracked over a step as in the penalty contact: candidates within
+``dhat + margin`` at the step's start (so the tangent's pattern stays fixed),
+evaluated exactly at every iterate; a step ending with an untracked pair within
+``dhat`` is rejected (the driver cuts it).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from seadeploy.effects import Effect
+from seadeploy.physics.inflation.membrane.effects.base import EffectContext, MembraneEffect
+from seadeploy.physics.inflation.membrane.effects.contact import seabed_kernel
+from seadeploy.physics.inflation.membrane.proximity import (
+    EE,
+    PT,
+    accd_pair,
+    box_pairs,
+    mesh_edges,
+    pair_geometry,
+)
+
+__all__ = ["EffectBarrierContact", "barrier", "barrier_kernel"]
+
+
+@njit(cache=True)
+def barrier(d, dhat, kappa):
+    """IPC log barrier of distance ``d``: energy, d/dd and d2/dd2 (zero at and beyond dhat)."""
+    if d >= dhat:
+        return 0.0, 0.0, 0.0
+    if d <= 0.0:
+        return math.inf, -math.inf, math.inf
+    a = d - dhat
+    lg = math.log(d / dhat)
+    e = -kappa * a * a * lg
+    de = -kappa * (2.0 * a * lg + a * a / d)
+    d2e = -kappa * (2.0 * lg + 4.0 * a / d - a * a / (d * d))
+    return e, de, d2e
+
+
+@njit(cache=True)
+def _boxes(x, elems, dx, pad, lo, hi):
+    """Bounding boxes of the elements (rows of node indices) swept from x to x + dx."""
+    for e in range(elems.shape[0]):
+        for i in range(3):
+            mn = math.inf
+            mx = -math.inf
+            for a in range(elems.shape[1]):
+                v = x[elems[e, a], i]
+                mn = min(mn, v, v + dx[elems[e, a], i])
+                mx = max(mx, v, v + dx[elems[e, a], i])
+            lo[e, i] = mn - pad
+            hi[e, i] = mx + pad
+
+
+@njit(cache=True)
+def _admissible(kind, a, b, tris, edges, node_layer, tri_layer, edge_layer, ref, ex2, nodes):
+    """Whether primitive a (node or edge) and b (triangle or edge) may touch; fills nodes."""
+    if kind == PT:
+        t0, t1, t2 = tris[b, 0], tris[b, 1], tris[b, 2]
+        if a == t0 or a == t1 or a == t2 or node_layer[a] == tri_layer[b]:
+            return False
+        r = 0.0
+        for i in range(3):
+            r += (ref[a, i] - (ref[t0, i] + ref[t1, i] + ref[t2, i]) / 3.0) ** 2
+        nodes[0] = a
+        nodes[1] = t0
+        nodes[2] = t1
+        nodes[3] = t2
+    else:
+        a0, a1, b0, b1 = edges[a, 0], edges[a, 1], edges[b, 0], edges[b, 1]
+        if a0 == b0 or a0 == b1 or a1 == b0 or a1 == b1:
+            return False
+        la0, la1, lb0, lb1 = edge_layer[a, 0], edge_layer[a, 1], edge_layer[b, 0], edge_layer[b, 1]
+        if la0 == lb0 or la0 == lb1 or la1 == lb0 or la1 == lb1:
+            return False
+        r = 0.0
+        for i in range(3):
+            r += (0.5 * (ref[a0, i] + ref[a1, i]) - 0.5 * (ref[b0, i] + ref[b1, i])) ** 2
+        nodes[0] = a0
+        nodes[1] = a1
+        nodes[2] = b0
+        nodes[3] = b1
+    return r >= ex2
+
+
+@njit(cache=True)
+def _select(raw, n_raw, kind, x, tris, edges, node_layer, tri_layer, edge_layer, ref, ex2, reach,
+            out_nodes, out_kind, out_key, n0, n_tri, n_edge, n_nodes):
+    """Admissible raw broad-phase pairs within ``reach`` (no distance test if reach < 0),
+    appended from row ``n0`` (counted beyond capacity). Returns the new count."""
+    nodes = np.empty(4, np.int64)
+    w = np.empty(4)
+    nrm = np.empty(3)
+    n = n0
+    cap = out_nodes.shape[0]
+    for q in range(n_raw):
+        a, b = raw[q, 0], raw[q, 1]
+        if not _admissible(kind, a, b, tris, edges, node_layer, tri_layer, edge_layer, ref, ex2,
+                           nodes):
+            continue
+        if reach >= 0.0 and pair_geometry(x, nodes, kind, w, nrm) >= reach:
+            continue
+        if n < cap:
+            out_nodes[n] = nodes
+            out_kind[n] = kind
+            out_key[n] = a * n_tri + b if kind == PT else n_nodes * n_tri + a * n_edge + b
+        n += 1
+    return n
+
+
+@njit(cache=True)
+def barrier_kernel(x, nodes, kinds, dhat, kappa, g, w_out, n_out, k_out):
+    """Barrier of every pair: adds its gradient to ``g``, writes weights, unit separation and
+    the Gauss-Newton stiffness ``b''`` (zero beyond dhat). Returns (energy, smallest distance);
+    the energy is infinite if a pair touches."""
+    energy = 0.0
+    dmin = math.inf
+    w = np.empty(4)
+    nrm = np.empty(3)
+    for q in range(nodes.shape[0]):
+        d = pair_geometry(x, nodes[q], kinds[q], w, nrm)
+        dmin = min(dmin, d)
+        e, de, d2e = barrier(d, dhat, kappa)
+        for a in range(4):
+            w_out[q, a] = w[a]
+        for i in range(3):
+            n_out[q, i] = nrm[i]
+        k_out[q] = d2e if d < dhat else 0.0
+        if d >= dhat:
+            continue
+        energy += e
+        for a in range(4):
+            na = nodes[q, a]
+            for i in range(3):
+                g[na, i] += de * w[a] * nrm[i]
+    return energy, dmin
+
+
+@njit(cache=True)
+def ccd_kernel(x, dx, nodes, kinds, s, t_max):
+    """Smallest conservative time of impact of the pairs over the motion x -> x + t dx."""
+    t = t_max
+    X = np.empty((4, 3))
+    D = np.empty((4, 3))
+    for q in range(nodes.shape[0]):
+        for a in range(4):
+            for i in range(3):
+                X[a, i] = x[nodes[q, a], i]
+                D[a, i] = dx[nodes[q, a], i]
+        t = min(t, accd_pair(X, D, kinds[q], s, t))
+    return t
+
+
+class EffectBarrierContact(MembraneEffect):
+    """Layer-to-layer barrier contact (see the module docstring) and film-to-seabed penalty.
+
+    ``kappa_N_per_m`` barrier stiffness, ``dhat_m`` the distance it acts within,
+    ``exclude_m`` rest distance below which pairs are skipped, ``margin_m`` how far beyond
+    ``dhat`` pairs are tracked over a step, ``ccd_fraction`` the share of its distance a pair
+    may close within one Newton step (ACCD's s)."""
+
+    effect = Effect.CONTACT
+
+    def __init__(self, triangles, ref_m, *, kappa_N_per_m: float, dhat_m: float, exclude_m: float,
+                 seabed_z_m: float | None, seabed_stiffness_N_per_m: float, node_layer=None,
+                 tri_layer=None, margin_m: float | None = None, ccd_fraction: float = 0.1):
+        self.tris = np.ascontiguousarray(triangles, np.int64)
+        self.ref = np.ascontiguousarray(ref_m, float)
+        n, m = len(ref_m), len(triangles)
+        self.node_layer = (np.arange(n, dtype=np.int64) if node_layer is None
+                           else np.asarray(node_layer, np.int64))
+        self.tri_layer = (np.arange(n, n + m, dtype=np.int64) if tri_layer is None
+                          else np.asarray(tri_layer, np.int64))
+        self.edges, self.edge_layer = mesh_edges(self.tris, self.tri_layer)
+        self.node_idx = np.arange(n, dtype=np.int64)[:, None]
+        self.kappa = kappa_N_per_m
+        self.dhat = dhat_m
+        self.margin = 4.0 * dhat_m if margin_m is None else margin_m
+        self.ex2 = exclude_m * exclude_m
+        self.s = ccd_fraction
+        self.z_bed = seabed_z_m
+        self.k_bed = seabed_stiffness_N_per_m
+        self.lagged = False
+        self.last_pairs = 0
+        self.min_distance_m = math.inf
+        self.n_ccd_limited = 0
+        self._raw = np.zeros((4096, 2), np.int64)
+        self._set(np.zeros((0, 4), np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64))
+
+    def _set(self, nodes, kinds, keys):
+        self.nodes, self.kinds, self.keys = nodes, kinds, keys
+        nc = len(nodes)
+        self.w = np.zeros((nc, 4))
+        self.nrm = np.zeros((nc, 3))
+        self.k = np.zeros(nc)
+
+    def _pairs(self, x, dx, pad, reach):
+        """Admissible pairs whose boxes (swept by dx, padded) overlap, within reach (if >= 0)."""
+        n = len(x)
+        lo_n, hi_n = np.empty((n, 3)), np.empty((n, 3))
+        lo_t, hi_t = np.empty((len(self.tris), 3)), np.empty((len(self.tris), 3))
+        lo_e, hi_e = np.empty((len(self.edges), 3)), np.empty((len(self.edges), 3))
+        _boxes(x, self.node_idx, dx, pad, lo_n, hi_n)
+        _boxes(x, self.tris, dx, 0.0, lo_t, hi_t)
+        _boxes(x, self.edges, dx, 0.5 * pad, lo_e, hi_e)
+        cap = max(256, len(self.nodes))
+        while True:
+            out_nodes = np.empty((cap, 4), np.int64)
+            out_kind = np.empty(cap, np.int64)
+            out_key = np.empty(cap, np.int64)
+            cnt = 0
+            for kind, (alo, ahi, blo, bhi, same) in ((PT, (lo_n, hi_n, lo_t, hi_t, False)),
+                                                      (EE, (lo_e, hi_e, lo_e, hi_e, True))):
+                while True:
+                    n_raw = box_pairs(alo, ahi, blo, bhi, same, self._raw)
+                    if n_raw <= len(self._raw):
+                        break
+                    self._raw = np.zeros((2 * n_raw, 2), np.int64)
+                cnt = _select(self._raw, n_raw, kind, x, self.tris, self.edges, self.node_layer,
+                              self.tri_layer, self.edge_layer, self.ref, self.ex2, reach, out_nodes,
+                              out_kind, out_key, cnt, len(self.tris), len(self.edges), n)
+            if cnt <= cap:
+                return out_nodes[:cnt], out_kind[:cnt], out_key[:cnt]
+            cap = 2 * cnt
+
+    def begin_step(self, x: np.ndarray) -> None:
+        reach = self.dhat + self.margin
+        nodes, kinds, keys = self._pairs(x, np.zeros_like(x), reach, reach)
+        order = np.argsort(keys)
+        self._set(nodes[order], kinds[order], keys[order])
+        self.lagged = True
+
+    def accept(self, x: np.ndarray) -> bool:
+        _n, _k, keys = self._pairs(x, np.zeros_like(x), self.dhat, self.dhat)
+        if not len(keys):
+            return True
+        if not len(self.keys):
+            return False
+        pos = np.minimum(np.searchsorted(self.keys, keys), len(self.keys) - 1)
+        return bool(np.all(self.keys[pos] == keys))
+
+    def max_step(self, x: np.ndarray, dx: np.ndarray) -> float:
+        """Largest fraction (<= 1) of the motion ``dx`` that no pair can cross (ACCD)."""
+        nodes, kinds, _ = self._pairs(x, dx, 1e-9, -1.0)
+        if not len(nodes):
+            return 1.0
+        t = float(ccd_kernel(x, dx, nodes, kinds, self.s, 1.0))
+        self.n_ccd_limited += t < 1.0
+        return t
+
+    def forces(self, ctx: EffectContext) -> None:
+        if not self.lagged:  # explicit use: detect at every evaluation
+            self.begin_step(ctx.x)
+            self.lagged = False
+        e, dmin = barrier_kernel(ctx.x, self.nodes, self.kinds, self.dhat, self.kappa, ctx.g,
+                                 self.w, self.nrm, self.k)
+        self.min_distance_m = min(self.min_distance_m, dmin)
+        self.last_pairs = int(np.count_nonzero(self.k))
+        if not math.isfinite(e):
+            ctx.g[0, 0] = math.nan  # a touching pair: this iterate is rejected
+        if len(self.nodes):
+            ctx.coupling.append((self.nodes, self.w, self.nrm, self.k))
+        if self.z_bed is not None:
+            e += seabed_kernel(ctx.x, self.z_bed, self.k_bed, ctx.g, ctx.blocks, ctx.block_active)
+        ctx.energy["contact"] = e
