@@ -51,7 +51,7 @@ def test_distance_is_the_minimum_over_the_primitives(P, kind):
     X = np.asarray(P, float)
     assume(_proper(X, kind))
     w, nrm = np.empty(4), np.empty(3)
-    d = pair_geometry(X, np.arange(4), kind, w, nrm)
+    d = pair_geometry(X, np.arange(4), kind, w, nrm, np.empty((4, 3)))
     brute = _brute(X, kind)
     # exact minimum: never above the grid's, and within the grid's resolution of it
     assert d <= brute + 1e-12
@@ -65,10 +65,10 @@ def test_distance_is_the_minimum_over_the_primitives(P, kind):
 def test_point_over_a_triangle_and_skew_edges_closed_forms():
     X = np.array([[0.2, 0.3, 0.7], [0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
     w, nrm = np.empty(4), np.empty(3)
-    assert pair_geometry(X, np.arange(4), PT, w, nrm) == pytest.approx(0.7, rel=1e-14)
+    assert pair_geometry(X, np.arange(4), PT, w, nrm, np.empty((4, 3))) == pytest.approx(0.7, rel=1e-14)
     assert np.allclose(w, [1.0, -0.5, -0.2, -0.3]) and np.allclose(nrm, [0, 0, 1])
     X = np.array([[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.5, -1.0, 0.25], [0.5, 1.0, 0.25]])
-    assert pair_geometry(X, np.arange(4), EE, w, nrm) == pytest.approx(0.25, rel=1e-14)
+    assert pair_geometry(X, np.arange(4), EE, w, nrm, np.empty((4, 3))) == pytest.approx(0.25, rel=1e-14)
     assert np.allclose(w, [0.25, 0.75, -0.5, -0.5]) and np.allclose(nrm, [0, 0, -1])
 
 
@@ -79,7 +79,7 @@ def test_distance_gradient_is_the_weighted_normal(P, kind):
     X = np.asarray(P, float)
     assume(_proper(X, kind))
     w, nrm = np.empty(4), np.empty(3)
-    d = pair_geometry(X, np.arange(4), kind, w, nrm)
+    d = pair_geometry(X, np.arange(4), kind, w, nrm, np.empty((4, 3)))
     if d < 1e-3:
         return
     eps = 1e-7
@@ -90,8 +90,8 @@ def test_distance_gradient_is_the_weighted_normal(P, kind):
             Xp, Xm = X.copy(), X.copy()
             Xp[a, i] += eps
             Xm[a, i] -= eps
-            fd[a, i] = (pair_geometry(Xp, np.arange(4), kind, w, nrm)
-                        - pair_geometry(Xm, np.arange(4), kind, w, nrm)) / (2 * eps)
+            fd[a, i] = (pair_geometry(Xp, np.arange(4), kind, w, nrm, np.empty((4, 3)))
+                        - pair_geometry(Xm, np.arange(4), kind, w, nrm, np.empty((4, 3)))) / (2 * eps)
     # kinks where the closest feature switches are measure-zero; allow the odd example
     assert np.max(np.abs(fd - grad)) < 1e-5 or np.linalg.matrix_rank(np.diff(X, axis=0)) < 3
 

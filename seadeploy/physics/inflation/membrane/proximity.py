@@ -20,7 +20,7 @@ import numpy as np
 from numba import njit
 
 __all__ = ["closest_point_triangle", "closest_segment_segment", "pair_geometry", "box_pairs",
-           "mesh_edges", "accd_pair", "PT", "EE"]
+           "mesh_edges", "accd_pair", "accd_scratch", "PT", "EE"]
 
 PT = 0
 EE = 1
@@ -28,29 +28,32 @@ _P1, _P2, _P3 = 73856093, 19349663, 83492791
 
 
 @njit(cache=True)
-def closest_point_triangle(p, a, b, c):
-    """Barycentric coordinates (u, v, w) of the point of triangle abc closest to p
-    (Ericson, Real-Time Collision Detection, 5.1.5: Voronoi regions, exact on edges and
+def _dot(X, i, j, k, l):
+    """(X[i] - X[j]) . (X[k] - X[l]) without temporaries."""
+    return ((X[i, 0] - X[j, 0]) * (X[k, 0] - X[l, 0]) + (X[i, 1] - X[j, 1]) * (X[k, 1] - X[l, 1])
+            + (X[i, 2] - X[j, 2]) * (X[k, 2] - X[l, 2]))
+
+
+@njit(cache=True)
+def closest_point_triangle(X):
+    """Barycentric coordinates (u, v, w) of the point of triangle X[1] X[2] X[3] closest to
+    X[0] (Ericson, Real-Time Collision Detection, 5.1.5: Voronoi regions, exact on edges and
     vertices)."""
-    ab = b - a
-    ac = c - a
-    ap = p - a
-    d1 = ab @ ap
-    d2 = ac @ ap
+    # a = X1, b = X2, c = X3, p = X0
+    d1 = _dot(X, 2, 1, 0, 1)
+    d2 = _dot(X, 3, 1, 0, 1)
     if d1 <= 0.0 and d2 <= 0.0:
         return 1.0, 0.0, 0.0
-    bp = p - b
-    d3 = ab @ bp
-    d4 = ac @ bp
+    d3 = _dot(X, 2, 1, 0, 2)
+    d4 = _dot(X, 3, 1, 0, 2)
     if d3 >= 0.0 and d4 <= d3:
         return 0.0, 1.0, 0.0
     vc = d1 * d4 - d3 * d2
     if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
         v = d1 / (d1 - d3) if d1 > d3 else 0.0
         return 1.0 - v, v, 0.0
-    cp = p - c
-    d5 = ab @ cp
-    d6 = ac @ cp
+    d5 = _dot(X, 2, 1, 0, 3)
+    d6 = _dot(X, 3, 1, 0, 3)
     if d6 >= 0.0 and d5 <= d6:
         return 0.0, 0.0, 1.0
     vb = d5 * d2 - d1 * d6
@@ -77,24 +80,21 @@ def _clamp01(a):
 
 
 @njit(cache=True)
-def closest_segment_segment(p1, q1, p2, q2):
-    """Parameters (s, t) of the closest points p1 + s (q1 - p1), p2 + t (q2 - p2) of two
+def closest_segment_segment(X):
+    """Parameters (s, t) of the closest points X0 + s (X1 - X0), X2 + t (X3 - X2) of two
     segments (Ericson 5.1.9; parallel segments get one of their closest pairs)."""
-    d1 = q1 - p1
-    d2 = q2 - p2
-    r = p1 - p2
-    a = d1 @ d1
-    e = d2 @ d2
-    f = d2 @ r
+    a = _dot(X, 1, 0, 1, 0)
+    e = _dot(X, 3, 2, 3, 2)
+    f = _dot(X, 3, 2, 0, 2)
     tiny = 1e-30
     if a <= tiny and e <= tiny:
         return 0.0, 0.0
     if a <= tiny:
         return 0.0, _clamp01(f / e)
-    c = d1 @ r
+    c = _dot(X, 1, 0, 0, 2)
     if e <= tiny:
         return _clamp01(-c / a), 0.0
-    b = d1 @ d2
+    b = _dot(X, 1, 0, 3, 2)
     den = a * e - b * b
     s = _clamp01((b * f - c * e) / den) if den > 1e-14 * a * e else 0.0
     t = (b * s + f) / e
@@ -111,13 +111,13 @@ def closest_segment_segment(p1, q1, p2, q2):
 def _pair_weights(X, kind, w):
     """Closest-point weights of the pair at local positions X (4, 3) into w (4,)."""
     if kind == PT:
-        u, v, ww = closest_point_triangle(X[0], X[1], X[2], X[3])
+        u, v, ww = closest_point_triangle(X)
         w[0] = 1.0
         w[1] = -u
         w[2] = -v
         w[3] = -ww
     else:
-        s, t = closest_segment_segment(X[0], X[1], X[2], X[3])
+        s, t = closest_segment_segment(X)
         w[0] = 1.0 - s
         w[1] = s
         w[2] = t - 1.0
@@ -134,19 +134,20 @@ def _local_distance(X, kind, w):
 
 
 @njit(cache=True)
-def pair_geometry(x, nodes, kind, w, nrm):
+def pair_geometry(x, nodes, kind, w, nrm, X):
     """Distance of one pair at positions ``x``; writes its weights ``w`` (4,) and the unit
-    separation ``nrm`` (3,) (from the second primitive towards the first; zero if touching)."""
-    X = np.empty((4, 3))
+    separation ``nrm`` (3,) (from the second primitive towards the first; zero if touching).
+    ``X`` (4, 3) is scratch."""
     for a in range(4):
-        X[a] = x[nodes[a]]
+        for i in range(3):
+            X[a, i] = x[nodes[a], i]
     d, r0, r1, r2 = _local_distance(X, kind, w)
     if d > 0.0:
         nrm[0] = r0 / d
         nrm[1] = r1 / d
         nrm[2] = r2 / d
     else:
-        nrm[:] = 0.0
+        nrm[0] = nrm[1] = nrm[2] = 0.0
     return d
 
 
@@ -155,32 +156,35 @@ def accd_pair(X, D, kind, s, t_max):
     """Additive CCD of one pair moving linearly from ``X`` (4, 3) by ``D`` (4, 3) over
     t in [0, t_max]: a conservative time of impact (the pair's distance stays above
     ``s`` times its starting distance up to it), or ``t_max`` when it does not close."""
-    Dl = D.copy()
+    return accd_scratch(X, D.copy(), kind, s, t_max, np.empty((4, 3)), np.empty(4))
+
+
+@njit(cache=True)
+def accd_scratch(X, D, kind, s, t_max, Xt, w):
+    """:func:`accd_pair` with scratch ``Xt`` (4, 3), ``w`` (4,); overwrites ``D``."""
     for i in range(3):
-        mean = 0.25 * (Dl[0, i] + Dl[1, i] + Dl[2, i] + Dl[3, i])
+        mean = 0.25 * (D[0, i] + D[1, i] + D[2, i] + D[3, i])
         for a in range(4):
-            Dl[a, i] -= mean
-    nrm = np.empty(4)
-    for a in range(4):
-        nrm[a] = math.sqrt(Dl[a, 0] ** 2 + Dl[a, 1] ** 2 + Dl[a, 2] ** 2)
-    if kind == PT:
-        lp = nrm[0] + max(nrm[1], nrm[2], nrm[3])
-    else:
-        lp = max(nrm[0], nrm[1]) + max(nrm[2], nrm[3])
+            D[a, i] -= mean
+    l0 = math.sqrt(D[0, 0] ** 2 + D[0, 1] ** 2 + D[0, 2] ** 2)
+    l1 = math.sqrt(D[1, 0] ** 2 + D[1, 1] ** 2 + D[1, 2] ** 2)
+    l2 = math.sqrt(D[2, 0] ** 2 + D[2, 1] ** 2 + D[2, 2] ** 2)
+    l3 = math.sqrt(D[3, 0] ** 2 + D[3, 1] ** 2 + D[3, 2] ** 2)
+    lp = l0 + max(l1, l2, l3) if kind == PT else max(l0, l1) + max(l2, l3)
     if lp <= 0.0:
         return t_max
-    w = np.empty(4)
-    Xt = X.copy()
-    d = _local_distance(Xt, kind, w)[0]
+    d = _local_distance(X, kind, w)[0]
     if d <= 0.0:
         return 0.0
+    if (1.0 - s) * d >= lp * t_max:  # cannot close by (1 - s) d within t_max
+        return t_max
     g = s * d
     t = 0.0
     tl = (1.0 - s) * d / lp
     for _ in range(10_000):
         for a in range(4):
             for i in range(3):
-                Xt[a, i] = X[a, i] + (t + tl) * Dl[a, i]
+                Xt[a, i] = X[a, i] + (t + tl) * D[a, i]
         d = _local_distance(Xt, kind, w)[0]
         if t > 0.0 and d < g:
             return t

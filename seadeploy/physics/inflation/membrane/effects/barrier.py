@@ -37,7 +37,7 @@ from seadeploy.physics.inflation.membrane.effects.contact import seabed_kernel
 from seadeploy.physics.inflation.membrane.proximity import (
     EE,
     PT,
-    accd_pair,
+    accd_scratch,
     box_pairs,
     mesh_edges,
     pair_geometry,
@@ -109,12 +109,13 @@ def _admissible(kind, a, b, tris, edges, node_layer, tri_layer, edge_layer, ref,
 
 @njit(cache=True)
 def _select(raw, n_raw, kind, x, tris, edges, node_layer, tri_layer, edge_layer, ref, ex2, reach,
-            out_nodes, out_kind, out_key, n0, n_tri, n_edge, n_nodes):
+            out_nodes, out_kind, out_key, out_d, n0, n_tri, n_edge, n_nodes):
     """Admissible raw broad-phase pairs within ``reach`` (no distance test if reach < 0),
     appended from row ``n0`` (counted beyond capacity). Returns the new count."""
     nodes = np.empty(4, np.int64)
     w = np.empty(4)
     nrm = np.empty(3)
+    X = np.empty((4, 3))
     n = n0
     cap = out_nodes.shape[0]
     for q in range(n_raw):
@@ -122,9 +123,11 @@ def _select(raw, n_raw, kind, x, tris, edges, node_layer, tri_layer, edge_layer,
         if not _admissible(kind, a, b, tris, edges, node_layer, tri_layer, edge_layer, ref, ex2,
                            nodes):
             continue
-        if reach >= 0.0 and pair_geometry(x, nodes, kind, w, nrm) >= reach:
+        d = pair_geometry(x, nodes, kind, w, nrm, X) if reach >= 0.0 else 0.0
+        if d >= reach >= 0.0:
             continue
         if n < cap:
+            out_d[n] = d
             out_nodes[n] = nodes
             out_kind[n] = kind
             out_key[n] = a * n_tri + b if kind == PT else n_nodes * n_tri + a * n_edge + b
@@ -141,8 +144,9 @@ def barrier_kernel(x, nodes, kinds, dhat, kappa, g, w_out, n_out, k_out):
     dmin = math.inf
     w = np.empty(4)
     nrm = np.empty(3)
+    X = np.empty((4, 3))
     for q in range(nodes.shape[0]):
-        d = pair_geometry(x, nodes[q], kinds[q], w, nrm)
+        d = pair_geometry(x, nodes[q], kinds[q], w, nrm, X)
         dmin = min(dmin, d)
         e, de, d2e = barrier(d, dhat, kappa)
         for a in range(4):
@@ -166,13 +170,26 @@ def ccd_kernel(x, dx, nodes, kinds, s, t_max):
     t = t_max
     X = np.empty((4, 3))
     D = np.empty((4, 3))
+    Xt = np.empty((4, 3))
+    w = np.empty(4)
     for q in range(nodes.shape[0]):
         for a in range(4):
             for i in range(3):
                 X[a, i] = x[nodes[q, a], i]
                 D[a, i] = dx[nodes[q, a], i]
-        t = min(t, accd_pair(X, D, kinds[q], s, t))
+        t = min(t, accd_scratch(X, D, kinds[q], s, t, Xt, w))
     return t
+
+
+@njit(cache=True)
+def _max_path(x0, x, dx):
+    """Largest distance from x0 any node reaches along x -> x + dx (bound)."""
+    m = 0.0
+    for a in range(x.shape[0]):
+        r = math.sqrt((x[a, 0] - x0[a, 0]) ** 2 + (x[a, 1] - x0[a, 1]) ** 2 + (x[a, 2] - x0[a, 2]) ** 2)
+        r += math.sqrt(dx[a, 0] ** 2 + dx[a, 1] ** 2 + dx[a, 2] ** 2)
+        m = max(m, r)
+    return m
 
 
 class EffectBarrierContact(MembraneEffect):
@@ -200,6 +217,8 @@ class EffectBarrierContact(MembraneEffect):
         self.kappa = kappa_N_per_m
         self.dhat = dhat_m
         self.margin = 4.0 * dhat_m if margin_m is None else margin_m
+        self.ccd_reach = 2.0 * (dhat_m + self.margin)
+        self.ccd_nodes, self.ccd_kinds = np.zeros((0, 4), np.int64), np.zeros(0, np.int64)
         self.ex2 = exclude_m * exclude_m
         self.s = ccd_fraction
         self.z_bed = seabed_z_m
@@ -232,6 +251,7 @@ class EffectBarrierContact(MembraneEffect):
             out_nodes = np.empty((cap, 4), np.int64)
             out_kind = np.empty(cap, np.int64)
             out_key = np.empty(cap, np.int64)
+            out_d = np.empty(cap)
             cnt = 0
             for kind, (alo, ahi, blo, bhi, same) in ((PT, (lo_n, hi_n, lo_t, hi_t, False)),
                                                       (EE, (lo_e, hi_e, lo_e, hi_e, True))):
@@ -242,20 +262,24 @@ class EffectBarrierContact(MembraneEffect):
                     self._raw = np.zeros((2 * n_raw, 2), np.int64)
                 cnt = _select(self._raw, n_raw, kind, x, self.tris, self.edges, self.node_layer,
                               self.tri_layer, self.edge_layer, self.ref, self.ex2, reach, out_nodes,
-                              out_kind, out_key, cnt, len(self.tris), len(self.edges), n)
+                              out_kind, out_key, out_d, cnt, len(self.tris), len(self.edges), n)
             if cnt <= cap:
-                return out_nodes[:cnt], out_kind[:cnt], out_key[:cnt]
+                return out_nodes[:cnt], out_kind[:cnt], out_key[:cnt], out_d[:cnt]
             cap = 2 * cnt
 
     def begin_step(self, x: np.ndarray) -> None:
         reach = self.dhat + self.margin
-        nodes, kinds, keys = self._pairs(x, np.zeros_like(x), reach, reach)
-        order = np.argsort(keys)
-        self._set(nodes[order], kinds[order], keys[order])
+        nodes, kinds, keys, d = self._pairs(x, np.zeros_like(x), self.ccd_reach, self.ccd_reach)
+        self.ccd_nodes, self.ccd_kinds = nodes, kinds
+        near = d < reach
+        order = np.argsort(keys[near])
+        self._set(nodes[near][order], kinds[near][order], keys[near][order])
+        self.x_start = x.copy()
+        self.x_anchor = self.x_start
         self.lagged = True
 
     def accept(self, x: np.ndarray) -> bool:
-        _n, _k, keys = self._pairs(x, np.zeros_like(x), self.dhat, self.dhat)
+        keys = self._pairs(x, np.zeros_like(x), self.dhat, self.dhat)[2]
         if not len(keys):
             return True
         if not len(self.keys):
@@ -264,8 +288,22 @@ class EffectBarrierContact(MembraneEffect):
         return bool(np.all(self.keys[pos] == keys))
 
     def max_step(self, x: np.ndarray, dx: np.ndarray) -> float:
-        """Largest fraction (<= 1) of the motion ``dx`` that no pair can cross (ACCD)."""
-        nodes, kinds, _ = self._pairs(x, dx, 1e-9, -1.0)
+        """Largest fraction (<= 1) of the motion ``dx`` that no pair can cross (ACCD).
+
+        Every admissible pair outside the step's candidates was at least ``dhat + margin``
+        apart at the step's start; while no node has moved half that far from there (along
+        the whole motion), none of them can touch and the pairs within ``ccd_reach`` at the
+        step's start are all that need checking. Beyond, the swept boxes of the whole mesh
+        are searched."""
+        R = 0.45 * self.ccd_reach
+        if not self.lagged or _max_path(x, x, dx) >= R:
+            nodes, kinds = self._pairs(x, dx, 1e-9, -1.0)[:2]
+        else:
+            if _max_path(self.x_anchor, x, dx) >= R:  # re-anchor the set at x
+                self.ccd_nodes, self.ccd_kinds = self._pairs(x, np.zeros_like(x), self.ccd_reach,
+                                                             self.ccd_reach)[:2]
+                self.x_anchor = x.copy()
+            nodes, kinds = self.ccd_nodes, self.ccd_kinds
         if not len(nodes):
             return 1.0
         t = float(ccd_kernel(x, dx, nodes, kinds, self.s, 1.0))
