@@ -34,8 +34,8 @@ payload:
     length_m: 0.4
     diameter_m: 0.12
 plan: {kind: udsn, spacing_m: 200.0, start_offset_m: 300.0}
-effects: [gravity, buoyancy, drag, added_mass, current, hydrostatic, leakage]
+effects: [gravity, buoyancy, drag, added_mass, current, hydrostatic, leakage, contact, wrinkling]
 fidelity:
   descent: {model: dynamic}
-  inflation: {model: lumped}
+  inflation: {model: membrane, element_size_m: 8.0e-3}
 recording: {cadence_s: 10.0}

@@ -27,8 +27,8 @@ payload:
     diameter_m: 0.05
     battery_J: 5000.0
 plan: {kind: udsn, spacing_m: 2500.0, start_offset_m: 1250.0}
-effects: [gravity, buoyancy, drag, current, hydrostatic, leakage]
+effects: [gravity, buoyancy, drag, current, hydrostatic, leakage, added_mass, contact, wrinkling]
 fidelity:
   descent: {model: terminal}
-  inflation: {model: lumped}
+  inflation: {model: membrane, element_size_m: 8.0e-3}
 recording: {cadence_s: 60.0}

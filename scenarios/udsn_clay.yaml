@@ -15,4 +15,4 @@ payload:
     pump:
       intake_valve: {cracking_pressure_Pa: 10000.0, full_open_pressure_Pa: 12000.0, reseat_pressure_Pa: 5000.0}
 plan: {kind: udsn, spacing_m: 100.0}
-effects: [gravity, buoyancy, drag, current, hydrostatic, leakage]
+effects: [gravity, buoyancy, drag, current, hydrostatic, leakage, added_mass, contact, wrinkling]

@@ -10,4 +10,4 @@ ocean:
   seabed: {soil: {kind: rock}}
 payload: {count: 4}
 plan: {kind: udsn, spacing_m: 100.0}
-effects: [gravity, buoyancy, drag, current, hydrostatic, leakage]
+effects: [gravity, buoyancy, drag, current, hydrostatic, leakage, added_mass, contact, wrinkling]

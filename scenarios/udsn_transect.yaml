@@ -30,8 +30,8 @@ payload:
     length_m: 0.3
     diameter_m: 0.1
 plan: {kind: udsn, spacing_m: 100.0}
-effects: [gravity, buoyancy, drag, current, hydrostatic, leakage]
+effects: [gravity, buoyancy, drag, current, hydrostatic, leakage, added_mass, contact, wrinkling]
 fidelity:
   descent: {model: terminal}
-  inflation: {model: lumped}
+  inflation: {model: membrane, element_size_m: 8.0e-3}
 recording: {cadence_s: 5.0}

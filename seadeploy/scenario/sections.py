@@ -28,7 +28,7 @@ from seadeploy.physics.anchor.tiers import AnchoringFidelity, AnchoringPumpNetwo
 from seadeploy.physics.descent.terminal import DescentTerminalSpec
 from seadeploy.physics.descent.tiers import DescentFidelity
 from seadeploy.physics.inflation.fidelity import InflationFidelity
-from seadeploy.physics.inflation.lumped import InflationLumpedSpec
+from seadeploy.physics.inflation.membrane.spec import InflationMembraneSpec
 from seadeploy.platforms.catalog import CATALOG
 from seadeploy.sensing.layout import UicsaLayoutSpec
 from seadeploy.sensing.network import LinkBudgetSpec
@@ -221,7 +221,9 @@ class FidelitySection(FrozenSpec):
     """Fidelity tier per model; ``inflation_overrides`` mixes tiers across capsules."""
 
     descent: DescentFidelity = DescentTerminalSpec()
-    inflation: InflationFidelity = InflationLumpedSpec()
+    # every capsule runs the full membrane / control-volume inflation unless the scene chooses
+    # the lumped tier: 8 mm elements keep a capsule to ~40 s
+    inflation: InflationFidelity = InflationMembraneSpec(element_size_m=8.0e-3)
     anchoring: AnchoringFidelity = AnchoringPumpNetworkSpec()
     inflation_overrides: tuple[InflationOverride, ...] = Field(
         (), description="per-capsule inflation tiers (later entries win)")

@@ -172,6 +172,9 @@ HARD = {
     "flat_fold": dict(mesh=dict(lens_m=1e-6)),
     "layers_in_contact": dict(mesh=dict(segments=(0.02, 0.02), fold=True),
                               effects=UNDERWATER | {E.CONTACT, E.GRAVITY, E.BUOYANCY}),
+    "layers_in_contact_penalty": dict(mesh=dict(segments=(0.02, 0.02), fold=True),
+                                      effects=UNDERWATER | {E.CONTACT, E.GRAVITY, E.BUOYANCY},
+                                      spec=InflationMembraneSpec(element_size_m=ES, contact_model="penalty")),
     "ambient_4500m": dict(depth=4500.0),
     "incompressible": dict(spec=InflationMembraneSpec(element_size_m=ES, fluid_law="incompressible")),
 }

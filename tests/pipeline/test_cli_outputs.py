@@ -89,6 +89,12 @@ def test_shipped_scenario_runs(name, tmp_path):
         assert all(c["failure"].startswith("anchor_refusal") for c in res["capsules"])
     elif res["scenario"]["scene"] == "mission":
         assert res["summary"]["deployed"] == res["summary"]["capsules"]
+        # every capsule ran the full membrane inflation (the missions' default; the UICSA scene's long
+        # sub-array tubes choose lumped) and its tube came out of the packed Z-fold to at least 90 % of
+        # its length
+        models = {c["inflation"]["model"] for c in res["capsules"]}
+        assert models == ({"lumped"} if name == "uicsa_coprime" else {"membrane"})
+        assert all(c["inflation"]["unfolded_time_s"] is not None for c in res["capsules"])
     elif res["scenario"]["scene"] == "anchor":
         assert res["anchor"]["installed"] and res["failure"] is None
     elif name == "seed_tube_membrane":
@@ -99,8 +105,10 @@ def test_shipped_scenario_runs(name, tmp_path):
         assert 13.5 <= inf["deploy_time_s"] <= 17.6
         assert len(inf["tie_release_times_s"]) == 2 and 2.9 < inf["tie_release_times_s"][0] < 3.6
         assert inf["mass_balance_rel_error"] < 1e-9
-        # the shape is reported with it: the far end between the packed fold's 5 cm and the tube's length
-        assert 0.04 < inf["extension_m"] <= 0.19 * 1.1 and inf["penetrated_faces"] is not None
+        # and it has unfolded: the far end at least 90 % of the 19 cm tube from the inlet (the packed fold:
+        # 5 cm), no face of the film through another (barrier contact; winding number)
+        assert 0.9 * 0.19 <= inf["extension_m"] <= 0.19 * 1.01 and inf["unfolded_time_s"] is not None
+        assert inf["penetrated_faces"] == 0
         # the lumped tier on the same tube (scenarios/seed_tube.yaml) deploys later, within a stated bound:
         # it fills round-cylinder chambers (49.8 cm^3) where the membrane's pinched ends and folds hold
         # ~46 cm^3 (static straight tube at 4.5 mm, -8 %); measured +11.5 % at 4.5 mm, +13.6 % at 6 mm

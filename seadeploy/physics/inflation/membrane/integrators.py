@@ -121,6 +121,7 @@ class ImplicitIntegrator:
         self._step_token = 0
         self._union_token = -1
         self._pos_pairs: list = []
+        self._uk = None
         self.hydro = next((e for e in effects if hasattr(e, "bind")), None)
 
     # topology ---------------------------------------------------------------------
@@ -133,6 +134,11 @@ class ImplicitIntegrator:
         self.vol = np.zeros(self.topo.n_groups)
         self.Mfree = np.zeros(pat.n_free)
         gather_free(np.repeat(self.M[:, None], 3, axis=1), pat.free_of, self.Mfree)
+        # the base pattern's entries as sorted keys col * n + row (CSC order), for the unions
+        bcol = np.repeat(np.arange(pat.n, dtype=np.int64), np.diff(pat.indptr))
+        self._base_keys = bcol * pat.n + pat.indices
+        assert np.all(np.diff(self._base_keys) > 0), "base pattern must be sorted CSC"
+        self._uk = None
         return self.topo
 
     def volumes(self, x: np.ndarray) -> np.ndarray:
@@ -223,34 +229,49 @@ class ImplicitIntegrator:
         return A
 
     def _build_union(self):
+        """Union pattern of the base matrix and the couplings, built at the node-pair level: the
+        couplings' node pairs (16 per pair, few distinct) map to 3 x 3 blocks of positions. When
+        a step's node pairs all lie in the last union, that union (and the direct solver's
+        analysis of it) is kept; otherwise it is rebuilt from the base and the current pairs
+        only (so the fill never accumulates every pair ever seen)."""
         pat = self.topo.pattern
         n = pat.n
-        fo = pat.free_of
-        rows, cols = [], []
-        for nodes, _w, _nrm, _k in self.coupling:
-            dof = fo[(3 * nodes[:, :, None] + np.arange(3)).reshape(len(nodes), 12)]
-            rows.append(np.repeat(dof, 12, axis=1).ravel())
-            cols.append(np.tile(dof, (1, 12)).ravel())
-        r = np.concatenate(rows)
-        c = np.concatenate(cols)
-        self._c_keep = np.flatnonzero((r >= 0) & (c >= 0))
-        ck = c[self._c_keep].astype(np.int64) * n + r[self._c_keep]
-        bcol = np.repeat(np.arange(n, dtype=np.int64), np.diff(pat.indptr))
-        bk = bcol * n + pat.indices
-        keys, inv = np.unique(np.concatenate([bk, ck]), return_inverse=True)
-        self._pos_base = inv[:len(bk)]
-        pos_full = np.full(len(r), -1, np.int64)
-        pos_full[self._c_keep] = inv[len(bk):]
+        N = self.model.n_nodes
+        nodes = np.concatenate([c[0] for c in self.coupling]).astype(np.int64)
+        P = len(nodes)
+        nk = (np.repeat(nodes, 4, axis=1) * N + np.tile(nodes, (1, 4))).ravel()
+        uk, inv = np.unique(nk, return_inverse=True)
+        if self._uk is not None and len(uk) and uk[-1] <= self._uk[-1] and np.all(
+                self._uk[np.minimum(np.searchsorted(self._uk, uk), len(self._uk) - 1)] == uk):
+            blockpos = self._blockpos[np.searchsorted(self._uk, uk)]
+        else:
+            fo = pat.free_of
+            comp = np.arange(3)
+            r = fo[3 * (uk // N)[:, None, None] + comp[None, :, None]]
+            c = fo[3 * (uk % N)[:, None, None] + comp[None, None, :]]
+            r, c = np.broadcast_arrays(r, c)
+            valid = (r >= 0) & (c >= 0)
+            ck = np.where(valid, c.astype(np.int64) * n + r, -1)
+            bk = self._base_keys
+            ckv = ck[valid]
+            pos = np.minimum(np.searchsorted(bk, ckv), len(bk) - 1)
+            new = np.unique(ckv[bk[pos] != ckv])  # tied nodes share DOFs: dedupe
+            keys = np.insert(bk, np.searchsorted(bk, new), new)
+            self._pos_base = np.arange(len(bk)) + np.searchsorted(new, bk)
+            blockpos = np.full(ck.shape, -1, np.int64)
+            blockpos[valid] = np.searchsorted(keys, ckv)
+            indices = (keys % n).astype(np.int32)
+            indptr = np.zeros(n + 1, np.int32)
+            np.cumsum(np.bincount(keys // n, minlength=n), out=indptr[1:])
+            self._u_mat = sp.csc_matrix((np.zeros(len(keys)), indices, indptr), shape=(n, n))
+            self._uk, self._blockpos = uk, blockpos
+        # pair p, entry 12 (3a + ca) + (3b + cb) <- block of node pair (a, b), entry (ca, cb)
+        pos_all = blockpos[inv.reshape(P, 4, 4)].transpose(0, 1, 3, 2, 4).reshape(P, 144)
         self._pos_pairs = []
         o = 0
-        for nodes, _w, _nrm, _k in self.coupling:
-            self._pos_pairs.append(pos_full[o:o + 144 * len(nodes)].reshape(len(nodes), 144))
-            o += 144 * len(nodes)
-        u_nnz = len(keys)
-        indices = (keys % n).astype(np.int32)
-        indptr = np.zeros(n + 1, np.int32)
-        np.cumsum(np.bincount(keys // n, minlength=n), out=indptr[1:])
-        self._u_mat = sp.csc_matrix((np.zeros(u_nnz), indices, indptr), shape=(n, n))
+        for c in self.coupling:
+            self._pos_pairs.append(np.ascontiguousarray(pos_all[o:o + len(c[0])]))
+            o += len(c[0])
         self._union_token = self._step_token
 
     def _merit(self, rf, rg, fscale, kref):

@@ -100,18 +100,19 @@ def build_effects(names: frozenset, model, cond: InflationConditions, spec: Infl
         film_K = model.E_Pa / (3.0 * (1.0 - 2.0 * min(model.nu, 0.49)))
         diag = math.sqrt(2.0) * mesh.element_size_m
         k = spec.contact_stiffness_factor * film_K * float(np.mean(model.area)) / diag  # seed eq. 2.17
-        ref = mesh.contact_ref_m if mesh.contact_ref_m is not None else mesh.rest_m
         z_bed = (float(np.min(mesh.x0_m[:, 2])) - setup.seabed_depth_below_m
                  - 0.5 * spec.contact_thickness_m) if cond.on_seabed else None
         if spec.contact_model == "barrier":
             kappa = (spec.contact_barrier_pressure_Pa * float(np.mean(model.node_area_m2))
                      / spec.contact_thickness_m)
-            out.append(EffectBarrierContact(mesh.triangles, ref, kappa_N_per_m=kappa,
+            # every part of the film contacts every other (a chamber's own sheets included) but
+            # the same patch: pairs closer than 1.5 elements in the flat rest state are skipped
+            out.append(EffectBarrierContact(mesh.triangles, mesh.rest_m, kappa_N_per_m=kappa,
                                             dhat_m=spec.contact_thickness_m,
                                             exclude_m=1.5 * mesh.element_size_m, seabed_z_m=z_bed,
-                                            seabed_stiffness_N_per_m=k, node_layer=mesh.node_layer,
-                                            tri_layer=mesh.tri_layer))
+                                            seabed_stiffness_N_per_m=k))
         else:
+            ref = mesh.contact_ref_m if mesh.contact_ref_m is not None else mesh.rest_m
             out.append(EffectContact(mesh.triangles, ref, stiffness_N_per_m=k,
                                      thickness_m=spec.contact_thickness_m,
                                      exclude_m=1.5 * mesh.element_size_m, seabed_z_m=z_bed,

@@ -1,9 +1,11 @@
 """Barrier contact between layers that film cannot pass through (IPC-style: Li et al.,
 "Incremental Potential Contact", SIGGRAPH 2020), with the seabed plane as a penalty.
 
-Every point-triangle and edge-edge pair of primitives in different layers (the
-same exclusions as the penalty contact: rest distance, own layer, shared nodes)
-whose distance ``d`` is below ``dhat`` carries the barrier
+Every point-triangle and edge-edge pair of primitives (sharing no node, not in one
+layer when layers are given, and farther apart than ``exclude_m`` in the reference
+state: the tier passes the flat rest state, so a chamber's own two sheets contact
+each other too, except where they are one patch) whose distance ``d`` is below
+``dhat`` carries the barrier
 
     b(d) = -kappa (d - dhat)^2 ln(d / dhat)        (0 < d < dhat; zero beyond)
 

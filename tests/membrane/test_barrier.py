@@ -1,0 +1,89 @@
+"""Barrier contact: steps that would carry film through film are stopped short, including the
+edge-through-face crossing that node-to-face contact cannot see, and a folded tube filled with
+contact on ends with no face inside another part of the film (winding number, independent of
+the contact code)."""
+
+import numpy as np
+
+from seadeploy.effects import Effect as E
+from seadeploy.physics.inflation.membrane.effects.barrier import EffectBarrierContact
+from seadeploy.physics.inflation.membrane.penetration import penetrated_faces
+from seadeploy.physics.inflation.membrane.spec import InflationMembraneSpec
+
+from .test_dynamics import ES, UNDERWATER, _mesh, _run
+
+# layer 0: a triangle in z = 0; layer 1: a long thin triangle whose lower edge lies 0.1 above it,
+# crossing over the triangle with both of its ends outside the triangle's footprint
+X = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0],
+              [-0.5, 0.3, 0.1], [1.5, 0.3, 0.1], [0.5, 0.3, 0.6]])
+TRIS = np.array([[0, 1, 2], [3, 4, 5]])
+
+
+def _effect():
+    return EffectBarrierContact(TRIS, X, kappa_N_per_m=1.0, dhat_m=0.01, exclude_m=0.0,
+                                seabed_z_m=None, seabed_stiffness_N_per_m=0.0,
+                                node_layer=np.array([0, 0, 0, 1, 1, 1]), tri_layer=np.array([0, 1]))
+
+
+def test_ccd_stops_an_edge_before_it_cuts_through_a_face():
+    """Moving the upper triangle down by 0.4 would carry its lower edge through the triangle below
+    at t = 0.25 (no vertex of it ever lies over that triangle). The admitted step ends before it."""
+    eff = _effect()
+    eff.begin_step(X)
+    dx = np.zeros_like(X)
+    dx[3:, 2] = -0.4
+    t = eff.max_step(X, dx)
+    assert 0.85 * 0.25 < t < 0.25
+    # the vertices alone never see it: each projects outside the lower triangle or lies far above
+    assert not any(0.0 <= X[k, 0] <= 1.0 and X[k, 0] + X[k, 1] <= 1.0 and X[k, 2] - 0.4 < 0.0 for k in (3, 4))
+    # a motion along the plane crosses nothing
+    side = np.zeros_like(X)
+    side[3:, 1] = 0.2
+    assert eff.max_step(X, side) == 1.0
+
+
+def test_barrier_repels_and_is_infinite_at_contact():
+    """Within dhat the barrier pushes the upper edge up (and the lower triangle down), with zero net
+    force (action = reaction), harder the closer they are."""
+    from seadeploy.physics.inflation.membrane.effects.base import EffectContext
+
+    eff = _effect()
+    x = X.copy()
+    x[3:, 2] -= 0.095  # edge 5 mm above the triangle, inside dhat = 10 mm
+    eff.begin_step(x)
+    n = len(x)
+    ctx = EffectContext(x, np.zeros_like(x), 1.0, np.zeros((n, 3)), np.zeros((n, 3, 3)),
+                        np.zeros(n, bool), np.zeros((n, 3)))
+    eff.forces(ctx)
+    force = -ctx.g
+    assert ctx.energy["contact"] > 0.0
+    assert force[3:, 2].sum() > 0.0 and force[:3, 2].sum() < 0.0
+    assert np.allclose(force.sum(axis=0), 0.0, atol=1e-12)
+    # closer, the energy and the push grow without bound (barrier(0) = inf: test_proximity)
+    energy, push = [], []
+    for gap in (5e-3, 1e-4, 1e-7):
+        x[3:5, 2] = gap
+        ctx = EffectContext(x, np.zeros_like(x), 1.0, np.zeros((n, 3)), np.zeros((n, 3, 3)),
+                            np.zeros(n, bool), np.zeros((n, 3)))
+        eff.forces(ctx)
+        energy.append(ctx.energy["contact"])
+        push.append(-ctx.g[3:, 2].sum())
+    assert energy[0] < energy[1] < energy[2] and push[0] < push[1] < push[2]
+    assert push[2] > 1e3 * push[0]
+
+
+def test_folded_tube_filled_with_contact_never_passes_through_itself():
+    """Two-segment Z-fold (6 cm) filled with contact through its tie release: no face of the film
+    ends up inside another part of it (generalised winding number) and the tube opens out of its
+    packed 3 cm. (The penalty contact fails this case: 16 penetrated faces, the layers lock and
+    the first chamber bursts at 3.7 s.)"""
+    mesh = _mesh(segments=(0.03, 0.03), fold=True)
+    r = _run(mesh, effects=UNDERWATER | {E.CONTACT, E.GRAVITY, E.BUOYANCY}, t_end_s=4.0,
+             spec=InflationMembraneSpec(element_size_m=ES, stop_when_deployed=False))
+    assert r.failure is None
+    assert r.penetrated_faces == 0
+    assert len(r.tie_release_times_s) == 1 and r.extension_m > 0.75 * 0.06
+    assert r.mass_balance_rel_error < 1e-9
+    assert r.effect_cost_s[str(E.CONTACT)] > 0.0
+    x = r.diagnostics["final_x_m"]
+    assert penetrated_faces(x, mesh.triangles) == 0 and np.all(np.isfinite(x))
