@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 from seadeploy.io import write_text_atomic
+from seadeploy.physics.inflation.base import UNFOLDED_FRACTION
 from seadeploy.scenario.load import load_scenario
 from seadeploy.study.accuracy import RungResult, StudyResult, default_ladder, recommend, run_study
 from seadeploy.study.report import write_study
@@ -40,6 +41,14 @@ def _command(argv: list[str]) -> str:
         if not a.startswith("--from-json="):
             out.append(a)
     return " ".join(out)
+
+
+def _elevation_deg(rung) -> float:
+    """Angle of the far-end rigid set above the tube frame's x-y plane (the inlet's axis), deg."""
+    import math
+
+    x, y, z = rung.sensor_positions_m[-1]
+    return math.degrees(math.atan2(z, math.hypot(x, y)))
 
 
 def _reading(study, scene) -> list[str]:
@@ -90,12 +99,17 @@ def _reading(study, scene) -> list[str]:
                 if reach is not None else f"- {r.label} did not deploy.")
         reach = ref.extension_m
         if reach is not None:
+            straight = reach >= UNFOLDED_FRACTION * tube.length_m
             out.append(
                 f"- Shape: 'deployed' is judged by volume and pressure; at that moment the reference's far end is "
                 f"{100 * reach:.1f} cm from the inlet of the {100 * tube.length_m:.0f} cm tube (rungs: "
                 + ", ".join(f"{100 * r.extension_m:.1f}" for r in mem if r.extension_m is not None)
-                + " cm): inflated, but its axis still folded. The lumped tier lays it straight, so the "
-                "sensor error column mostly measures that.")
+                + (f" cm): the tube lies straight, but its far end stands {_elevation_deg(ref):.0f} deg above the "
+                   "inlet's clamp line (the clamp is a hinge: film carries no moment, and the Z-fold's layers "
+                   "open in their stacking direction), where the lumped tier lays it along the inlet's axis; "
+                   "the sensor error column measures that direction." if straight else
+                   " cm): inflated, but its axis still folded. The lumped tier lays it straight, so the "
+                   "sensor error column mostly measures that."))
         unf = [(r.label, r.unfolded_time_s) for r in mem if r.unfolded_time_s is not None]
         out.append("- Unfolded (far end at 90 % of the tube length from the inlet, `inflation.unfolded_time_s`): "
                    + (", ".join(f"{lab} at {t:.2f} s" for lab, t in unf) if unf else
@@ -105,9 +119,13 @@ def _reading(study, scene) -> list[str]:
             out.append(
                 "- Self-penetration at the end of the run (faces whose outer side lies inside the tube, "
                 "`inflation.penetrated_faces`): " + ", ".join(f"{lab}: {n}" for lab, n in pen)
-                + ". Layer-to-layer contact is node-to-face: crumpled slack film crosses edge through face "
-                "between nodes that all keep their distance, and the layers then lock each other "
-                "folded. Runs without the contact effect unfold straight (README, Inflation).")
+                + ". Film folded through film where no contact guards it (the penalty contact's node-to-face "
+                "pairs; the barrier's one-patch pairs at the clamped inlet); penetrated layers can lock each "
+                "other folded (README, Inflation).")
+        else:
+            out.append("- Self-penetration (faces whose outer side lies inside the tube, "
+                       "`inflation.penetrated_faces`, by winding number): none in any rung; the barrier "
+                       "contact keeps film from passing through film.")
         w = [r.wall_s for r in mem]
         out.append(f"- Cost: membrane rungs take {min(w):.0f}-{max(w):.0f} s of wall time against "
                    f"{max(r.wall_s for r in lumped) * 1e3:.1f} ms for the lumped tier.")

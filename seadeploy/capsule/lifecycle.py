@@ -15,6 +15,7 @@ shared (the models are deterministic).
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 from enum import StrEnum
 
@@ -26,7 +27,7 @@ from seadeploy.physics.inflation.base import InflationConditions, InflationResul
 from seadeploy.physics.inflation.inflow import InflowRegulated
 
 __all__ = ["CapsuleState", "CapsuleEvent", "CapsuleOutcome", "run_capsule", "InflationCache",
-           "inflation_conditions", "place_sensors"]
+           "inflation_conditions", "place_sensors", "inflation_job", "pump_job", "placeholder_job"]
 
 
 class CapsuleState(StrEnum):
@@ -109,13 +110,26 @@ class InflationCache:
 
     def __init__(self):
         self._store: dict = {}
+        self._pending: dict = {}
         self.runs = 0
         self.lookups = 0
+
+    def put_pending(self, key, future, on_done) -> None:
+        """A run of ``key`` going on elsewhere (a worker process): ``future.result()`` is
+        ``(value, costs)``; the first :meth:`get` of ``key`` waits for it and calls
+        ``on_done(costs)``."""
+        self._pending[key] = (future, on_done)
 
     def get(self, key, compute, *, fresh: bool = False):
         """The result for ``key``; ``fresh`` runs ``compute`` even when it is stored (a recorded
         capsule writes its frames while it runs) and stores it for the capsules after it."""
         self.lookups += 1
+        if not fresh and key not in self._store and key in self._pending:
+            future, on_done = self._pending.pop(key)
+            value, costs = future.result()
+            on_done(costs)
+            self.runs += 1
+            self._store[key] = value
         if fresh or key not in self._store:
             self.runs += 1
             self._store[key] = compute()
@@ -138,9 +152,7 @@ def run_capsule(world, plan, release: dict, *, cache: InflationCache, recorder=N
     out.enter(CapsuleState.FALLING, t_r, f"released at {depth_r:.0f} m depth")
 
     with world.timed("descent"):
-        fall = world.descent.fall(cap, xy_r, depth_r, water=world.water, bathymetry=world.bathymetry,
-                                  current=world.truth, effects=world.effects,
-                                  initial_velocity_mps=release["ground_velocity_mps"])
+        fall = _fall(world, cap, release)
     t_l = t_r + fall.fall_time_s
     out.fall_time_s = fall.fall_time_s
     out.impact_speed_mps = fall.impact_speed_mps
@@ -162,9 +174,8 @@ def run_capsule(world, plan, release: dict, *, cache: InflationCache, recorder=N
     eff = frozenset(world.effects) & tier.supported_effects
     entity = f"world/capsules/c{plan.index:03d}/inflation"
     if anch.model == "placeholder":
-        with world.timed("inflation"):
-            res, t_deployed = _inflate_placeholder(tier, out, cap, cond, eff, t_l, anch, cache, recorder,
-                                                   record_inflation, entity)
+        res, t_deployed = _inflate_placeholder(tier, out, cap, cond, eff, t_l, anch, cache, recorder,
+                                               record_inflation, entity, world)
     else:
         res, t_deployed = _anchor_and_inflate(world, tier, out, cap, cond, eff, t_l, anch, cache, recorder,
                                               record_inflation, entity)
@@ -176,6 +187,95 @@ def run_capsule(world, plan, release: dict, *, cache: InflationCache, recorder=N
     out.sensor_positions_m = place_sensors(cap, res.sensor_positions_m, out.landing_position_m, heading)
     out.enter(CapsuleState.DEPLOYED, t_deployed, f"deployed at {res.final_pressure_Pa / 1e3:.0f} kPa")
     return out
+
+
+def _fall(world, cap, release: dict):
+    return world.descent.fall(cap, np.asarray(release["xy_true_m"], dtype=float), float(release["depth_m"]),
+                              water=world.water, bathymetry=world.bathymetry, current=world.truth,
+                              effects=world.effects, initial_velocity_mps=release["ground_velocity_mps"])
+
+
+def inflation_job(world, plan, release: dict):
+    """``(key, spec, function, args)`` of the inflation run capsule ``plan`` will need after
+    ``release`` (its cache key, its tier's spec, and a module-level function with picklable
+    arguments whose ``function(spec, *args)`` returns ``(value, costs)``), or None when it will not
+    run one (a landing slope refusal). Lets a mission run its distinct landings in parallel."""
+    cap = plan.capsule
+    fall = _fall(world, cap, release)
+    if float(world.bathymetry.slope_deg_at(fall.landing_xy_m)) > cap.max_landing_slope_deg:
+        return None
+    cond = inflation_conditions(world, fall.landing_xy_m, fall.landing_depth_m)
+    tier = world.inflation_for(plan.index)
+    eff = frozenset(world.effects) & tier.supported_effects
+    anch = world.scene.fidelity.anchoring
+    if anch.model == "placeholder":
+        key, args = _placeholder_inputs(tier, cap, cond, eff)
+        return key, tier.spec, placeholder_job, args
+    key, args = _pump_inputs(world, tier, cap, cond, eff, anch)
+    return key, tier.spec, pump_job, args
+
+
+_TIERS: dict = {}
+
+
+def _tier(tier_or_spec):
+    """The tier itself, or (in a worker process) one built once per spec."""
+    if hasattr(tier_or_spec, "simulate"):
+        return tier_or_spec
+    if tier_or_spec not in _TIERS:
+        from seadeploy.physics.inflation.fidelity import inflation_tier
+
+        _TIERS[tier_or_spec] = inflation_tier(tier_or_spec)
+    return _TIERS[tier_or_spec]
+
+
+def _placeholder_inputs(tier, cap, cond, eff):
+    tube = cap.tube
+    inflow = InflowRegulated(cap.pump.flow_m3ps, tube.working_pressure_Pa)
+    t_end = 3.0 * sum(tube.chamber_volumes_m3()) / cap.pump.flow_m3ps + 30.0
+    return (tier.spec, tube, cond, inflow, eff, t_end), (tube, cond, inflow, eff, t_end)
+
+
+def placeholder_job(tier, tube, cond, inflow, eff, t_end, recorder=None, entity=""):
+    """The tier against a pressure-switched pump. Returns (result, {model: wall s})."""
+    t0 = time.perf_counter()
+    res = _tier(tier).simulate(tube, cond, inflow, effects=eff, t_end_s=t_end, recorder=recorder,
+                               entity=entity)
+    return res, {"inflation": time.perf_counter() - t0}
+
+
+def _pump_inputs(world, tier, cap, cond, eff, anch):
+    soil = world.scene.ocean.seabed.soil
+    # the structure's seam leak is the effect 'leakage': the circuit carries it unless the scene omits it
+    # or the inflation tier models it itself (then the circuit must not count it twice)
+    circuit_leaks = Effect.LEAKAGE in world.effects and Effect.LEAKAGE not in eff
+    key = ("pump_network", cap, soil, cond, eff, anch, tier.spec, circuit_leaks)
+    return key, (cap, soil, cond, eff, anch, circuit_leaks)
+
+
+def pump_job(tier, cap, soil, cond, eff, anch, circuit_leaks, recorder=None, entity="",
+             anchor_entity=""):
+    """Seed section 4.3 for one landing: the pump network fills the tube (the tier's inflow until the
+    working pressure), then runs on to install the caisson. Returns ((pump start s, inflation
+    result, anchor result), {model: wall s})."""
+    from seadeploy.physics.anchor.network import PumpNetwork, simulate_anchor
+
+    tube = cap.tube
+    net = PumpNetwork(cap, soil, cond, leakage_in_tier=not circuit_leaks)
+    t_pump = net.start_time_s if math.isfinite(net.start_time_s) else 0.0
+    t_fill = t_pump + 1.5 * sum(tube.chamber_volumes_m3()) / cap.pump.flow_m3ps + 5.0
+    t0 = time.perf_counter()
+    res = _tier(tier).simulate(tube, cond, _UntilWorking(net, tube.working_pressure_Pa), effects=eff,
+                               t_end_s=t_fill, recorder=recorder, entity=entity)
+    t1 = time.perf_counter()
+    ares = simulate_anchor(cap, soil, cond, network=net, initial_pressure_Pa=res.final_pressure_Pa,
+                           dt_s=anch.dt_s, hold_s=anch.hold_s, recorder=recorder, entity=anchor_entity)
+    return (t_pump, res, ares), {"inflation": t1 - t0, "anchoring": time.perf_counter() - t1}
+
+
+def _add_costs(world, costs: dict) -> None:
+    for k, v in costs.items():
+        world.costs_s[k] = world.costs_s.get(k, 0.0) + v
 
 
 def place_sensors(cap, set_positions_m, base_m, heading_deg: float) -> list[list[float]]:
@@ -203,20 +303,21 @@ def place_sensors(cap, set_positions_m, base_m, heading_deg: float) -> list[list
     return out
 
 
-def _inflate_placeholder(tier, out, cap, cond, eff, t_l, anch, cache, recorder, record_inflation, entity):
+def _inflate_placeholder(tier, out, cap, cond, eff, t_l, anch, cache, recorder, record_inflation, entity,
+                         world):
     """Anchoring as a labelled fixed-duration state, then the tier against a pressure-switched pump."""
-    tube = cap.tube
     out.enter(CapsuleState.ANCHORING, t_l, "placeholder: anchoring not modelled, fixed duration")
     t_a = t_l + anch.duration_s
-    inflow = InflowRegulated(cap.pump.flow_m3ps, tube.working_pressure_Pa)
-    t_end = 3.0 * sum(tube.chamber_volumes_m3()) / cap.pump.flow_m3ps + 30.0
     out.enter(CapsuleState.INFLATING, t_a, f"pump {cap.pump.flow_m3ps * 1e6:.1f} ml/s")
+    key, args = _placeholder_inputs(tier, cap, cond, eff)
 
     def compute():
-        return tier.simulate(tube, cond, inflow, effects=eff, t_end_s=t_end,
-                             recorder=recorder if record_inflation else None, entity=entity)
+        res, costs = placeholder_job(tier, *args, recorder=recorder if record_inflation else None,
+                                     entity=entity)
+        _add_costs(world, costs)
+        return res
 
-    res = cache.get((tier.spec, tube, cond, inflow, eff, t_end), compute, fresh=record_inflation)
+    res = cache.get(key, compute, fresh=record_inflation)
     out.inflation = res
     if not res.deployed:
         out.fail(t_a + (res.simulated_s or 0.0), f"inflation: {res.failure or 'did not deploy'}")
@@ -244,30 +345,15 @@ def _anchor_and_inflate(world, tier, out, cap, cond, eff, t_l, anch, cache, reco
     intake once the valve opens) until the tube is inflated; the same network then runs on to
     finish installing the caisson and hold the working pressure. Times are from landing.
     """
-    from seadeploy.physics.anchor.network import PumpNetwork, simulate_anchor
-
     soil = world.scene.ocean.seabed.soil
-    tube = cap.tube
-
-    # the structure's seam leak is the effect 'leakage': the circuit carries it unless the scene omits it
-    # or the inflation tier models it itself (then the circuit must not count it twice)
-    circuit_leaks = Effect.LEAKAGE in world.effects and Effect.LEAKAGE not in eff
+    key, args = _pump_inputs(world, tier, cap, cond, eff, anch)
 
     def compute():
-        net = PumpNetwork(cap, soil, cond, leakage_in_tier=not circuit_leaks)
-        t_pump = net.start_time_s if math.isfinite(net.start_time_s) else 0.0
-        t_fill = t_pump + 1.5 * sum(tube.chamber_volumes_m3()) / cap.pump.flow_m3ps + 5.0
-        with world.timed("inflation"):
-            res = tier.simulate(tube, cond, _UntilWorking(net, tube.working_pressure_Pa), effects=eff,
-                                t_end_s=t_fill, recorder=recorder if record_inflation else None, entity=entity)
-        with world.timed("anchoring"):
-            ares = simulate_anchor(cap, soil, cond, network=net, initial_pressure_Pa=res.final_pressure_Pa,
-                                   dt_s=anch.dt_s, hold_s=anch.hold_s,
-                                   recorder=recorder if record_inflation else None,
-                                   entity=f"capsules/c{out.id:03d}/anchor")
-        return t_pump, res, ares
+        value, costs = pump_job(tier, *args, recorder=recorder if record_inflation else None, entity=entity,
+                                anchor_entity=f"capsules/c{out.id:03d}/anchor")
+        _add_costs(world, costs)
+        return value
 
-    key = ("pump_network", cap, soil, cond, eff, anch, tier.spec, circuit_leaks)
     t_pump, res, ares = cache.get(key, compute, fresh=record_inflation)
     out.enter(CapsuleState.ANCHORING, t_l + t_pump, f"pump on; caisson into {soil.kind}")
     out.enter(CapsuleState.INFLATING, t_l + t_pump, "caisson outflow fills the tube")

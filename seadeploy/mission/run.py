@@ -13,6 +13,7 @@ import numpy as np
 
 from seadeploy.capsule.lifecycle import CapsuleOutcome, CapsuleState, InflationCache, run_capsule
 from seadeploy.mission.plan import plan_drops
+from seadeploy.mission.prefetch import prefetch_inflations
 from seadeploy.mission.world import World, build_world
 from seadeploy.platforms.kinematics import Trajectory, fly_auv, fly_glider
 
@@ -40,8 +41,10 @@ def fly(world: World, release_s=()) -> Trajectory:
 
 
 def run_mission(scene, *, seed: int | None = None, recorder=None, progress=None,
-                truth_offset_mps=None) -> MissionResult:
-    """Simulate the whole mission. ``progress(i, n)`` is called after each capsule."""
+                truth_offset_mps=None, workers: int | None = None) -> MissionResult:
+    """Simulate the whole mission. ``progress(i, n)`` is called after each capsule; ``workers``
+    processes run the distinct membrane inflations (default ``SEADEPLOY_WORKERS`` or the machine's
+    cores; 1: all in this process, see :mod:`seadeploy.mission.prefetch`)."""
     wall0 = time.perf_counter()
     world = build_world(scene, seed=seed, truth_offset_mps=truth_offset_mps)
     with world.timed("planning"):
@@ -50,14 +53,21 @@ def run_mission(scene, *, seed: int | None = None, recorder=None, progress=None,
         traj = fly(world, [p.release_s_m for p in plans])
     cache = InflationCache()
     rec_mode = scene.recording.inflation_capsules
+    releases = [traj.at_s(plan.release_s_m) for plan in plans]
+    recorded = {i for i in range(len(plans))
+                if recorder is not None and (rec_mode == "all" or (rec_mode == "first" and i == 0))}
+    # distinct membrane inflations start on worker processes now; each capsule below waits for its own
+    pool = prefetch_inflations(world, plans, releases, cache, recorded, workers)
     outcomes = []
-    for i, plan in enumerate(plans):
-        release = traj.at_s(plan.release_s_m)
-        record_inflation = recorder is not None and (rec_mode == "all" or (rec_mode == "first" and i == 0))
-        outcomes.append(run_capsule(world, plan, release, cache=cache, recorder=recorder,
-                                    record_inflation=record_inflation, heading_rng=world.rng_capsules))
-        if progress is not None:
-            progress(i + 1, len(plans))
+    try:
+        for i, (plan, release) in enumerate(zip(plans, releases)):
+            outcomes.append(run_capsule(world, plan, release, cache=cache, recorder=recorder,
+                                        record_inflation=i in recorded, heading_rng=world.rng_capsules))
+            if progress is not None:
+                progress(i + 1, len(plans))
+    finally:
+        if pool is not None:
+            pool.shutdown(cancel_futures=True)
     events = sorted((e for o in outcomes for e in o.events), key=lambda e: (e.t_s, e.capsule))
     from seadeploy.mission.results import mission_results
     from seadeploy.mission.sensing import analyse_deployment
@@ -68,6 +78,7 @@ def run_mission(scene, *, seed: int | None = None, recorder=None, progress=None,
     results.update(sensing.results)
     results["timing"]["wall_s"] = time.perf_counter() - wall0
     results["cost"] = model_costs(world, outcomes, results["timing"]["wall_s"])
+    results["cost"]["inflation_workers"] = pool._max_workers if pool is not None else 1
     if recorder is not None:
         from seadeploy.mission.recording import record_mission
 
@@ -78,7 +89,8 @@ def run_mission(scene, *, seed: int | None = None, recorder=None, progress=None,
 
 def model_costs(world, outcomes, wall_s: float) -> dict:
     """Which effects each model ran and what each model cost (wall time, share of the run); the
-    membrane tier also reports the time of each effect's kernel."""
+    membrane tier also reports the time of each effect's kernel. A model's wall time is summed
+    over the processes that ran it: with inflations on worker processes its share can pass 1."""
     fid = world.scene.fidelity
     eff = world.effects
     tiers = {"descent": world.descent, "inflation": world.inflation}

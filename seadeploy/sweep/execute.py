@@ -46,6 +46,7 @@ WORKER_ENV = {
     "OMP_NUM_THREADS": "1",
     "OPENBLAS_NUM_THREADS": "1",
     "MKL_NUM_THREADS": "1",
+    "SEADEPLOY_WORKERS": "1",  # a worker never starts its own pool (seadeploy.mission.prefetch)
 }
 
 _limited = False
