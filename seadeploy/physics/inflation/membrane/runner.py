@@ -351,7 +351,8 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
                           "leaked_kg": leaked, "initial_mass_kg": m_initial,
                           "vented_in_kg": vented_kg,
                           "pressure_work_J": work_p, "strain_energy_J": e_strain - e_strain0,
-                          "kinetic_energy_J": ke, "dissipated_J": diss, "n_elements": len(mesh.triangles),
+                          "kinetic_energy_J": ke, "dissipated_J": diss,
+                          "potential_J": pot - (pot0 or 0.0), "n_elements": len(mesh.triangles),
                           "final_x_m": st.x}
     if recorder is not None:
         _record(recorder, entity, st, integ, mesh, force=True)
