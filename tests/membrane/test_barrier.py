@@ -83,7 +83,32 @@ def test_folded_tube_filled_with_contact_never_passes_through_itself():
     assert r.failure is None
     assert r.penetrated_faces == 0
     assert len(r.tie_release_times_s) == 1 and r.extension_m > 0.75 * 0.06
+    # the layers did come into contact (within dhat), and never touched
+    assert 0.0 < r.diagnostics["contact_min_gap_m"] < InflationMembraneSpec().contact_thickness_m
     assert r.mass_balance_rel_error < 1e-9
     assert r.effect_cost_s[str(E.CONTACT)] > 0.0
     x = r.diagnostics["final_x_m"]
     assert penetrated_faces(x, mesh.triangles) == 0 and np.all(np.isfinite(x))
+
+
+def test_contact_model_choice():
+    """Implicit runs get the barrier by default, ``contact_model: penalty`` the seed's penalty, and
+    the explicit integrator (fixed step: nothing to cut at an impact) always the penalty."""
+    from seadeploy.payload.tube import FilmSpec
+    from seadeploy.physics.inflation.base import InflationConditions
+    from seadeploy.physics.inflation.membrane.builder import build_model
+    from seadeploy.physics.inflation.membrane.effects import EffectContact
+    from seadeploy.physics.inflation.membrane.runner import RunSetup, build_effects, make_fluid
+
+    mesh = _mesh(segments=(0.03, 0.03), fold=True)
+    model = build_model(mesh, FilmSpec(), wrinkling=True, smoothing_strain=1e-5)
+    cond = InflationConditions(on_seabed=False)
+    kinds = {}
+    for label, spec in (("implicit", InflationMembraneSpec(element_size_m=ES)),
+                        ("penalty", InflationMembraneSpec(element_size_m=ES, contact_model="penalty")),
+                        ("explicit", InflationMembraneSpec(element_size_m=ES, integrator="explicit"))):
+        eff = build_effects(frozenset({E.CONTACT}), model, cond, spec, make_fluid("water", spec, cond),
+                            RunSetup())
+        kinds[label] = type(next(iter(eff))).__name__
+    assert kinds == {"implicit": EffectBarrierContact.__name__, "penalty": EffectContact.__name__,
+                     "explicit": EffectContact.__name__}

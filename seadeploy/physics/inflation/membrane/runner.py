@@ -102,7 +102,9 @@ def build_effects(names: frozenset, model, cond: InflationConditions, spec: Infl
         k = spec.contact_stiffness_factor * film_K * float(np.mean(model.area)) / diag  # seed eq. 2.17
         z_bed = (float(np.min(mesh.x0_m[:, 2])) - setup.seabed_depth_below_m
                  - 0.5 * spec.contact_thickness_m) if cond.on_seabed else None
-        if spec.contact_model == "barrier":
+        # the barrier needs Newton steps it can cut short (CCD); the explicit tier, whose step is
+        # fixed, keeps the penalty
+        if spec.contact_model == "barrier" and spec.integrator != "explicit":
             kappa = (spec.contact_barrier_pressure_Pa * float(np.mean(model.node_area_m2))
                      / spec.contact_thickness_m)
             # every part of the film contacts every other (a chamber's own sheets included) but
@@ -354,6 +356,10 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
                           "kinetic_energy_J": ke, "dissipated_J": diss,
                           "potential_J": pot - (pot0 or 0.0), "n_elements": len(mesh.triangles),
                           "final_x_m": st.x}
+    for e in eff:
+        if isinstance(e, EffectBarrierContact):  # closest approach of any two parts of the film
+            result.diagnostics["contact_min_gap_m"] = e.min_distance_m
+            result.diagnostics["contact_ccd_limited_steps"] = e.n_ccd_limited
     if recorder is not None:
         _record(recorder, entity, st, integ, mesh, force=True)
     return result

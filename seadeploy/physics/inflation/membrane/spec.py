@@ -47,7 +47,8 @@ class InflationMembraneSpec(FrozenSpec):
         "barrier", description="layer contact: barrier (point-triangle and edge-edge log barrier "
                                "within contact_thickness_m, steps limited by continuous collision "
                                "detection: film cannot pass through film) or penalty (seed eqs. "
-                               "2.16-2.17, node to triangle: crumpled film can pass between nodes)")
+                               "2.16-2.17, node to triangle: crumpled film can pass between nodes; "
+                               "the explicit integrator always uses it)")
     contact_barrier_pressure_Pa: PositiveFloat = Field(
         1.0e4, description="barrier stiffness as a pressure: kappa = this x mean node area / "
                            "contact thickness; layers pressed together at this pressure settle at "
