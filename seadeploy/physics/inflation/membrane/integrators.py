@@ -209,9 +209,10 @@ class ImplicitIntegrator:
 
     def _matrix(self):
         """The bordered matrix: precomputed pattern plus the contact couplings. The couplings'
-        node sets are frozen over a step (lagged contact pairs), so the union pattern and its
-        index maps are built once per step and each iteration only scatters values (explicit
-        zeros kept: the pattern, and a direct solver's analysis of it, stay fixed)."""
+        node sets are frozen over a step (lagged contact pairs), so the pairs' index maps are found
+        once per step (the union pattern itself only when they leave it: :meth:`_build_union`)
+        and each iteration only scatters values (explicit zeros kept: the pattern, and a direct
+        solver's analysis of it, stay fixed)."""
         pat = self.topo.pattern
         if not self.coupling:
             return pat.matrix(self.data)
