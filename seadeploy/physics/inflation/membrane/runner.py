@@ -198,6 +198,7 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
     work_p = 0.0
     diss = 0.0
     ke = 0.0
+    jump_ke = 0.0
     pot0 = None
     pot = 0.0
     peak_p = float(np.max(p_g)) if p_g.size else 0.0
@@ -248,6 +249,7 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
         if pot0 is None:
             pot0 = pot
         ke = 0.5 * float(np.sum(node_mass[:, None] * new.v**2))
+        jump_ke += 0.5 * float(np.sum(node_mass[:, None] * (new.v - st.v) ** 2))
         st = new
         vol_prev = vol_new
         peak_p = max(peak_p, float(np.max(st.pressure_Pa)))
@@ -354,7 +356,8 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
                           "vented_in_kg": vented_kg,
                           "pressure_work_J": work_p, "strain_energy_J": e_strain - e_strain0,
                           "kinetic_energy_J": ke, "dissipated_J": diss,
-                          "potential_J": pot - (pot0 or 0.0), "n_elements": len(mesh.triangles),
+                          "potential_J": pot - (pot0 or 0.0), "velocity_jump_J": jump_ke,
+                          "n_elements": len(mesh.triangles),
                           "final_x_m": st.x}
     for e in eff:
         if isinstance(e, EffectBarrierContact):  # closest approach of any two parts of the film

@@ -184,6 +184,16 @@ def ccd_kernel(x, dx, nodes, kinds, s, t_max):
 
 
 @njit(cache=True)
+def _distances(x, nodes, kinds, out):
+    """Distance of every pair at positions x."""
+    w = np.empty(4)
+    nrm = np.empty(3)
+    X = np.empty((4, 3))
+    for q in range(nodes.shape[0]):
+        out[q] = pair_geometry(x, nodes[q], kinds[q], w, nrm, X)
+
+
+@njit(cache=True)
 def _max_path(x0, x, dx):
     """Largest distance from x0 any node reaches along x -> x + dx (bound)."""
     m = 0.0
@@ -221,6 +231,7 @@ class EffectBarrierContact(MembraneEffect):
         self.margin = 4.0 * dhat_m if margin_m is None else margin_m
         self.ccd_reach = 2.0 * (dhat_m + self.margin)
         self.ccd_nodes, self.ccd_kinds = np.zeros((0, 4), np.int64), np.zeros(0, np.int64)
+        self.ccd_keys = np.zeros(0, np.int64)
         self.ex2 = exclude_m * exclude_m
         self.s = ccd_fraction
         self.z_bed = seabed_z_m
@@ -270,17 +281,29 @@ class EffectBarrierContact(MembraneEffect):
             cap = 2 * cnt
 
     def begin_step(self, x: np.ndarray) -> None:
+        """Track the pairs within ``dhat + margin``. The CCD set holds every pair within
+        ``ccd_reach`` of its anchor; while no node is farther than half the difference from the
+        anchor, the tracked pairs are among them and only their distances are needed."""
         reach = self.dhat + self.margin
-        nodes, kinds, keys, d = self._pairs(x, np.zeros_like(x), self.ccd_reach, self.ccd_reach)
-        self.ccd_nodes, self.ccd_kinds = nodes, kinds
+        if self.lagged and _max_path(self.x_anchor, x, np.zeros_like(x)) < 0.5 * (self.ccd_reach - reach):
+            nodes, kinds, keys = self.ccd_nodes, self.ccd_kinds, self.ccd_keys
+            d = np.empty(len(nodes))
+            _distances(x, nodes, kinds, d)
+        else:
+            nodes, kinds, keys, d = self._pairs(x, np.zeros_like(x), self.ccd_reach, self.ccd_reach)
+            self.ccd_nodes, self.ccd_kinds, self.ccd_keys = nodes, kinds, keys
+            self.x_anchor = x.copy()
         near = d < reach
         order = np.argsort(keys[near])
         self._set(nodes[near][order], kinds[near][order], keys[near][order])
         self.x_start = x.copy()
-        self.x_anchor = self.x_start
         self.lagged = True
 
     def accept(self, x: np.ndarray) -> bool:
+        # a pair untracked over the step started at least dhat + margin apart: it cannot have come
+        # within dhat unless some node moved half the margin
+        if _max_path(self.x_start, x, np.zeros_like(x)) < 0.5 * self.margin:
+            return True
         keys = self._pairs(x, np.zeros_like(x), self.dhat, self.dhat)[2]
         if not len(keys):
             return True
@@ -302,8 +325,8 @@ class EffectBarrierContact(MembraneEffect):
             nodes, kinds = self._pairs(x, dx, 1e-9, -1.0)[:2]
         else:
             if _max_path(self.x_anchor, x, dx) >= R:  # re-anchor the set at x
-                self.ccd_nodes, self.ccd_kinds = self._pairs(x, np.zeros_like(x), self.ccd_reach,
-                                                             self.ccd_reach)[:2]
+                self.ccd_nodes, self.ccd_kinds, self.ccd_keys = self._pairs(
+                    x, np.zeros_like(x), self.ccd_reach, self.ccd_reach)[:3]
                 self.x_anchor = x.copy()
             nodes, kinds = self.ccd_nodes, self.ccd_kinds
         if not len(nodes):
