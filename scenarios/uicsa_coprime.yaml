@@ -32,8 +32,9 @@ sensing:
 effects: [gravity, buoyancy, drag, current, hydrostatic, leakage]
 fidelity:
   descent: {model: terminal}
-  # the sub-array tubes are 1.75 and 1.46 m long (9x the seed tube: ~3x its elements at 8 mm) and
-  # take ~150 s to fill at 3 ml/s (10x): tens of minutes per tube on the membrane tier, judged by the
-  # seed tube's cost, so this scene chooses the lumped tier (the missions' default is membrane)
+  # the sub-array tubes are 1.75 and 1.46 m long (9x the seed tube) and take ~150 s to fill at
+  # 3 ml/s; on the membrane tier (8 mm) the first 2 s of the longer one took ~45 s of wall per
+  # simulated second here, i.e. 1-2 h per tube, so this scene chooses the lumped tier (the
+  # missions' default is membrane)
   inflation: {model: lumped}
 recording: {cadence_s: 5.0}
