@@ -146,9 +146,10 @@ def scatter_node_blocks(data, node_pos, blocks, active):
 
 
 @njit(cache=True)
-def scatter_couplings(data, pos, w, nrm, k):
+def scatter_coupling_blocks(data, block_of, blockpos, w, nrm, k):
     """Add pair couplings ``k (v v^T)`` with ``v[3a + c] = w[p, a] nrm[p, c]`` (four nodes per
-    pair, 12 DOFs) at ``pos[p, 12 i + j]`` (negative: a fixed DOF, dropped)."""
+    pair, 12 DOFs). Pair p's node pair (a, b) is block ``block_of[p, 4 a + b]``, whose entry
+    (ca, cb) sits at ``data[blockpos[block, ca, cb]]`` (negative: a fixed DOF, dropped)."""
     vv = np.empty(12)
     for p in range(w.shape[0]):
         kp = k[p]
@@ -157,12 +158,15 @@ def scatter_couplings(data, pos, w, nrm, k):
         for a in range(4):
             for c in range(3):
                 vv[3 * a + c] = w[p, a] * nrm[p, c]
-        for i in range(12):
-            vi = kp * vv[i]
-            for j in range(12):
-                q = pos[p, 12 * i + j]
-                if q >= 0:
-                    data[q] += vi * vv[j]
+        for a in range(4):
+            for b in range(4):
+                blk = block_of[p, 4 * a + b]
+                for ca in range(3):
+                    vi = kp * vv[3 * a + ca]
+                    for cb in range(3):
+                        q = blockpos[blk, ca, cb]
+                        if q >= 0:
+                            data[q] += vi * vv[3 * b + cb]
 
 
 @njit(cache=True)

@@ -31,7 +31,7 @@ import scipy.sparse as sp
 
 from seadeploy.physics.inflation.membrane.assembly import (
     gather_free,
-    scatter_couplings,
+    scatter_coupling_blocks,
     scatter_diag,
     scatter_elements,
     scatter_node_blocks,
@@ -223,10 +223,11 @@ class ImplicitIntegrator:
         data = A.data
         data[:] = 0.0
         data[self._pos_base] = self.data
-        for (nodes, w, nrm, k), pos in zip(self.coupling, self._pos_pairs):
+        for (nodes, w, nrm, k), block_of in zip(self.coupling, self._pos_pairs):
             kk = np.ascontiguousarray(np.broadcast_to(np.asarray(k, float), (len(nodes),)))
-            scatter_couplings(data, pos, np.ascontiguousarray(w, dtype=float),
-                              np.ascontiguousarray(nrm, dtype=float), kk)
+            scatter_coupling_blocks(data, block_of, self._blockpos_step,
+                                    np.ascontiguousarray(w, dtype=float),
+                                    np.ascontiguousarray(nrm, dtype=float), kk)
         return A
 
     def _build_union(self):
@@ -266,12 +267,13 @@ class ImplicitIntegrator:
             np.cumsum(np.bincount(keys // n, minlength=n), out=indptr[1:])
             self._u_mat = sp.csc_matrix((np.zeros(len(keys)), indices, indptr), shape=(n, n))
             self._uk, self._blockpos = uk, blockpos
-        # pair p, entry 12 (3a + ca) + (3b + cb) <- block of node pair (a, b), entry (ca, cb)
-        pos_all = blockpos[inv.reshape(P, 4, 4)].transpose(0, 1, 3, 2, 4).reshape(P, 144)
+        # pair p's node pair (a, b) is block inv[p, 4 a + b] of ``blockpos``
+        self._blockpos_step = np.ascontiguousarray(blockpos)
+        block_of = inv.reshape(P, 16).astype(np.int64)
         self._pos_pairs = []
         o = 0
         for c in self.coupling:
-            self._pos_pairs.append(np.ascontiguousarray(pos_all[o:o + len(c[0])]))
+            self._pos_pairs.append(np.ascontiguousarray(block_of[o:o + len(c[0])]))
             o += len(c[0])
         self._union_token = self._step_token
 
