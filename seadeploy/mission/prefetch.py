@@ -39,8 +39,8 @@ def prefetch_inflations(world, plans, releases, cache: InflationCache, recorded:
     indices in ``recorded`` excluded) on a process pool, registered in ``cache`` as pending.
     Returns the pool (the caller shuts it down) or None when fewer than two runs would go to it."""
     workers = default_workers() if workers is None else workers
-    if workers <= 1:
-        return None
+    if workers <= 1 or not any(world.inflation_for(p.index).spec.model == "membrane" for p in plans):
+        return None  # (landing every capsule here would only repeat the lifecycle's descents)
     jobs, skip = {}, set()
     for i, (plan, rel) in enumerate(zip(plans, releases)):
         job = inflation_job(world, plan, rel)

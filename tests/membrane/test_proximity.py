@@ -30,6 +30,14 @@ def _proper(X, kind):
     return min(np.linalg.norm(X[1] - X[0]), np.linalg.norm(X[3] - X[2])) > 1e-3
 
 
+def _geometry(P, kind):
+    """A proper pair's positions, distance, weights and unit separation."""
+    X = np.asarray(P, float)
+    assume(_proper(X, kind))
+    w, nrm = np.empty(4), np.empty(3)
+    return X, pair_geometry(X, np.arange(4), kind, w, nrm, np.empty((4, 3))), w, nrm
+
+
 def _brute(X, kind, n=121):
     """Smallest distance over a fine grid of the two primitives' parameters."""
     u = np.linspace(0.0, 1.0, n)
@@ -48,10 +56,7 @@ def _brute(X, kind, n=121):
 @settings(max_examples=60, deadline=None)
 @given(pts, st.sampled_from([PT, EE]))
 def test_distance_is_the_minimum_over_the_primitives(P, kind):
-    X = np.asarray(P, float)
-    assume(_proper(X, kind))
-    w, nrm = np.empty(4), np.empty(3)
-    d = pair_geometry(X, np.arange(4), kind, w, nrm, np.empty((4, 3)))
+    X, d, w, nrm = _geometry(P, kind)
     brute = _brute(X, kind)
     # exact minimum: never above the grid's, and within the grid's resolution of it
     assert d <= brute + 1e-12
@@ -76,10 +81,7 @@ def test_point_over_a_triangle_and_skew_edges_closed_forms():
 @given(pts, st.sampled_from([PT, EE]))
 def test_distance_gradient_is_the_weighted_normal(P, kind):
     """d|r|/dx_a = w_a n (closest points fixed: envelope theorem) against central differences."""
-    X = np.asarray(P, float)
-    assume(_proper(X, kind))
-    w, nrm = np.empty(4), np.empty(3)
-    d = pair_geometry(X, np.arange(4), kind, w, nrm, np.empty((4, 3)))
+    X, d, w, nrm = _geometry(P, kind)
     if d < 1e-3:
         return
     eps = 1e-7

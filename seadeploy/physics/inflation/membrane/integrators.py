@@ -120,7 +120,7 @@ class ImplicitIntegrator:
         self.stats = StepStats()
         self._step_token = 0
         self._union_token = -1
-        self._pos_pairs: list = []
+        self._block_of: list = []  # per coupling: its pairs' node-pair blocks (P, 16)
         self._uk = None
         self.hydro = next((e for e in effects if hasattr(e, "bind")), None)
 
@@ -216,14 +216,14 @@ class ImplicitIntegrator:
         pat = self.topo.pattern
         if not self.coupling:
             return pat.matrix(self.data)
-        if self._union_token != self._step_token or len(self.coupling) != len(self._pos_pairs) or any(
-                len(c[0]) != len(q) for c, q in zip(self.coupling, self._pos_pairs)):
+        if self._union_token != self._step_token or len(self.coupling) != len(self._block_of) or any(
+                len(c[0]) != len(q) for c, q in zip(self.coupling, self._block_of)):
             self._build_union()
         A = self._u_mat
         data = A.data
         data[:] = 0.0
         data[self._pos_base] = self.data
-        for (nodes, w, nrm, k), block_of in zip(self.coupling, self._pos_pairs):
+        for (nodes, w, nrm, k), block_of in zip(self.coupling, self._block_of):
             kk = np.ascontiguousarray(np.broadcast_to(np.asarray(k, float), (len(nodes),)))
             scatter_coupling_blocks(data, block_of, self._blockpos_step,
                                     np.ascontiguousarray(w, dtype=float),
@@ -270,10 +270,10 @@ class ImplicitIntegrator:
         # pair p's node pair (a, b) is block inv[p, 4 a + b] of ``blockpos``
         self._blockpos_step = np.ascontiguousarray(blockpos)
         block_of = inv.reshape(P, 16).astype(np.int64)
-        self._pos_pairs = []
+        self._block_of = []
         o = 0
         for c in self.coupling:
-            self._pos_pairs.append(np.ascontiguousarray(block_of[o:o + len(c[0])]))
+            self._block_of.append(np.ascontiguousarray(block_of[o:o + len(c[0])]))
             o += len(c[0])
         self._union_token = self._step_token
 

@@ -20,7 +20,7 @@ import numpy as np
 from numba import njit
 
 __all__ = ["closest_point_triangle", "closest_segment_segment", "pair_geometry", "box_pairs",
-           "mesh_edges", "accd_pair", "accd_scratch", "PT", "EE"]
+           "mesh_edges", "accd_pair", "accd_scratch", "cell_key", "hash_cells", "PT", "EE"]
 
 PT = 0
 EE = 1
@@ -196,8 +196,34 @@ def accd_scratch(X, D, kind, s, t_max, Xt, w):
 
 
 @njit(cache=True)
-def _cell_key(i, j, k, size):
+def cell_key(i, j, k, size):
+    """Slot of grid cell (i, j, k) in a hash table of ``size`` slots."""
     return ((i * _P1) ^ (j * _P2) ^ (k * _P3)) % size
+
+
+@njit(cache=True)
+def hash_cells(lo, hi, size):
+    """Hash grid of boxes given as integer cell ranges ``lo``..``hi`` (m, 3): the boxes in the
+    cells of slot c are ``items[counts[c]:counts[c + 1]]`` (ascending box index)."""
+    m = lo.shape[0]
+    counts = np.zeros(size + 1, np.int64)
+    for e in range(m):
+        for i in range(lo[e, 0], hi[e, 0] + 1):
+            for j in range(lo[e, 1], hi[e, 1] + 1):
+                for k in range(lo[e, 2], hi[e, 2] + 1):
+                    counts[cell_key(i, j, k, size) + 1] += 1
+    for c in range(size):
+        counts[c + 1] += counts[c]
+    fill = counts[:-1].copy()
+    items = np.empty(counts[size], np.int64)
+    for e in range(m):
+        for i in range(lo[e, 0], hi[e, 0] + 1):
+            for j in range(lo[e, 1], hi[e, 1] + 1):
+                for k in range(lo[e, 2], hi[e, 2] + 1):
+                    c = cell_key(i, j, k, size)
+                    items[fill[c]] = e
+                    fill[c] += 1
+    return counts, items
 
 
 @njit(cache=True)
@@ -221,26 +247,11 @@ def box_pairs(alo, ahi, blo, bhi, same, out):
     size = 4 * nb + 1
     lo = np.empty((nb, 3), np.int64)
     hi = np.empty((nb, 3), np.int64)
-    counts = np.zeros(size + 1, np.int64)
     for b in range(nb):
         for i in range(3):
             lo[b, i] = int(math.floor(blo[b, i] / h))
             hi[b, i] = int(math.floor(bhi[b, i] / h))
-        for i in range(lo[b, 0], hi[b, 0] + 1):
-            for j in range(lo[b, 1], hi[b, 1] + 1):
-                for k in range(lo[b, 2], hi[b, 2] + 1):
-                    counts[_cell_key(i, j, k, size) + 1] += 1
-    for c in range(size):
-        counts[c + 1] += counts[c]
-    fill = counts[:-1].copy()
-    items = np.empty(counts[size], np.int64)
-    for b in range(nb):
-        for i in range(lo[b, 0], hi[b, 0] + 1):
-            for j in range(lo[b, 1], hi[b, 1] + 1):
-                for k in range(lo[b, 2], hi[b, 2] + 1):
-                    c = _cell_key(i, j, k, size)
-                    items[fill[c]] = b
-                    fill[c] += 1
+    counts, items = hash_cells(lo, hi, size)
     seen = np.full(nb, -1, np.int64)
     cap = out.shape[0]
     n = 0
@@ -254,7 +265,7 @@ def box_pairs(alo, ahi, blo, bhi, same, out):
         for i in range(i0, i1 + 1):
             for j in range(j0, j1 + 1):
                 for k in range(k0, k1 + 1):
-                    c = _cell_key(i, j, k, size)
+                    c = cell_key(i, j, k, size)
                     for q in range(counts[c], counts[c + 1]):
                         b = items[q]
                         if seen[b] == a or (same and b <= a):

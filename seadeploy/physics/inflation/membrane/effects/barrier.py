@@ -237,7 +237,6 @@ class EffectBarrierContact(MembraneEffect):
         self.z_bed = seabed_z_m
         self.k_bed = seabed_stiffness_N_per_m
         self.lagged = False
-        self.last_pairs = 0
         self.min_distance_m = math.inf
         self.n_ccd_limited = 0
         self._raw = np.zeros((4096, 2), np.int64)
@@ -342,7 +341,6 @@ class EffectBarrierContact(MembraneEffect):
         e, dmin = barrier_kernel(ctx.x, self.nodes, self.kinds, self.dhat, self.kappa, ctx.g,
                                  self.w, self.nrm, self.k)
         self.min_distance_m = min(self.min_distance_m, dmin)
-        self.last_pairs = int(np.count_nonzero(self.k))
         if not math.isfinite(e):
             ctx.g[0, 0] = math.nan  # a touching pair: this iterate is rejected
         if len(self.nodes):

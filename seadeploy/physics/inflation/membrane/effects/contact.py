@@ -27,16 +27,11 @@ from numba import njit
 
 from seadeploy.effects import Effect
 from seadeploy.physics.inflation.membrane.effects.base import EffectContext, MembraneEffect
+from seadeploy.physics.inflation.membrane.proximity import cell_key, hash_cells
 
 __all__ = ["EffectContact", "contact_candidates", "contact_kernel", "seabed_kernel"]
 
 _DEBUG = bool(os.environ.get("SEADEPLOY_MEMBRANE_DEBUG"))
-_P1, _P2, _P3 = 73856093, 19349663, 83492791
-
-
-@njit(cache=True)
-def _key(i, j, k, size):
-    return ((i * _P1) ^ (j * _P2) ^ (k * _P3)) % size
 
 
 @njit(cache=True)
@@ -61,7 +56,6 @@ def contact_candidates(x, tris, rest, node_layer, tri_layer, exclude_m, reach, o
             h = max(h, math.sqrt(d2))
     h = max(h, 2.0 * reach)
     size = 4 * m + 1
-    counts = np.zeros(size + 1, np.int64)
     lo = np.empty((m, 3), np.int64)
     hi = np.empty((m, 3), np.int64)
     for e in range(m):
@@ -70,21 +64,7 @@ def contact_candidates(x, tris, rest, node_layer, tri_layer, exclude_m, reach, o
             mx = max(x[tris[e, 0], i], x[tris[e, 1], i], x[tris[e, 2], i]) + reach
             lo[e, i] = int(math.floor(mn / h))
             hi[e, i] = int(math.floor(mx / h))
-        for i in range(lo[e, 0], hi[e, 0] + 1):
-            for j in range(lo[e, 1], hi[e, 1] + 1):
-                for kk in range(lo[e, 2], hi[e, 2] + 1):
-                    counts[_key(i, j, kk, size) + 1] += 1
-    for c in range(size):
-        counts[c + 1] += counts[c]
-    fill = counts[:-1].copy()
-    items = np.empty(counts[size], np.int64)
-    for e in range(m):
-        for i in range(lo[e, 0], hi[e, 0] + 1):
-            for j in range(lo[e, 1], hi[e, 1] + 1):
-                for kk in range(lo[e, 2], hi[e, 2] + 1):
-                    c = _key(i, j, kk, size)
-                    items[fill[c]] = e
-                    fill[c] += 1
+    counts, items = hash_cells(lo, hi, size)
     n_pairs = 0
     ex2 = exclude_m * exclude_m
     cap = pair_nodes.shape[0]
@@ -95,7 +75,7 @@ def contact_candidates(x, tris, rest, node_layer, tri_layer, exclude_m, reach, o
         ci = int(math.floor(x[p, 0] / h))
         cj = int(math.floor(x[p, 1] / h))
         ck = int(math.floor(x[p, 2] / h))
-        c = _key(ci, cj, ck, size)
+        c = cell_key(ci, cj, ck, size)
         for q in range(counts[c], counts[c + 1]):
             e = items[q]
             t0, t1, t2 = tris[e, 0], tris[e, 1], tris[e, 2]
