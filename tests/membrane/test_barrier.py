@@ -112,3 +112,42 @@ def test_contact_model_choice():
         kinds[label] = type(next(iter(eff))).__name__
     assert kinds == {"implicit": EffectBarrierContact.__name__, "penalty": EffectContact.__name__,
                      "explicit": EffectContact.__name__}
+
+
+def test_newton_matrix_carries_exactly_the_current_contact_pairs():
+    """The assembled Newton matrix is the base matrix plus sum k v v^T over the pairs handed in at
+    this iterate (v = w (x) n on the pair's free DOFs), also when a later iterate of the same step
+    hands in a different set of pairs of the same count (the pattern maps must follow the pairs,
+    not their number)."""
+    from seadeploy.payload.tube import FilmSpec
+    from seadeploy.physics.inflation.membrane.builder import build_model
+    from seadeploy.physics.inflation.membrane.effects.base import EffectSet
+    from seadeploy.physics.inflation.membrane.fluid import FluidLaw
+    from seadeploy.physics.inflation.membrane.integrators import ImplicitIntegrator, StepControl
+
+    mesh = _mesh(segments=(0.02, 0.02), fold=False)
+    model = build_model(mesh, FilmSpec())
+    integ = ImplicitIntegrator(model, EffectSet([]), FluidLaw("linear", 1025.0), StepControl(),
+                               node_mass_kg=model.film_mass_kg)
+    pat = integ.set_topology((True,)).pattern
+    rng = np.random.default_rng(3)
+    integ.data[:] = rng.normal(size=pat.nnz)
+    base = pat.matrix(integ.data).toarray()
+    fo = pat.free_of.reshape(-1, 3)
+    n = mesh.n_nodes
+    for trial in range(3):  # same step, same pair count, different pairs
+        nodes = np.array([rng.choice(n, 4, replace=False) for _ in range(5)], np.int64)
+        w = rng.normal(size=(5, 4))
+        nrm = rng.normal(size=(5, 3))
+        k = rng.uniform(1.0, 2.0, 5)
+        integ.coupling = [(nodes, w, nrm, k)]
+        A = integ._matrix().toarray()
+        ref = base.copy()
+        for q in range(5):
+            v = np.zeros(len(ref))
+            for a in range(4):
+                for i in range(3):
+                    if fo[nodes[q, a], i] >= 0:
+                        v[fo[nodes[q, a], i]] += w[q, a] * nrm[q, i]
+            ref += k[q] * np.outer(v, v)
+        assert np.allclose(A, ref, rtol=0, atol=1e-12 * np.abs(ref).max()), trial

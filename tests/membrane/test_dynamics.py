@@ -154,12 +154,15 @@ def test_gas_chamber_follows_boyle_with_depth():
     assert max(vols) / min(vols) - 1 < 0.02
 
 
-def test_depth_invariance_of_water_fill():
+@pytest.mark.parametrize("tie_flow", ["merge", "orifice"])
+def test_depth_invariance_of_water_fill(tie_flow):
     """Water pumped from the sea at 0, 1000 and 4000 m: tie release and deployment times agree
-    within 2% (seed Ch. 5: in-situ water, only gauge pressure loads the film)."""
+    within 2% (seed Ch. 5: in-situ water, only gauge pressure loads the film), whether the
+    released tie merges the chambers or passes the water through its opening."""
     times = []
     for depth in (0.0, 1000.0, 4000.0):
-        r = _run(cond=_conditions(depth), t_end_s=4.0)
+        r = _run(cond=_conditions(depth), t_end_s=4.0,
+                 spec=InflationMembraneSpec(element_size_m=ES, tie_flow=tie_flow))
         assert r.failure is None and r.deployed
         times.append((r.tie_release_times_s[0], r.deploy_time_s))
         assert r.mass_balance_rel_error < 1e-9

@@ -61,3 +61,40 @@ def test_fitted_temporal_order(pillow, scheme, order, tol):
     fitted = float(np.polyfit(np.log([T / k for k in ks]), np.log(errs), 1)[0])
     assert abs(fitted - order) < tol, (errs, fitted)
     assert all(math.isfinite(e) and e > 0 for e in errs)
+
+
+@pytest.mark.parametrize("ratio", [1.0, 1.5, 0.25, 1e-4])
+def test_bdf2_variable_step_is_exact_for_uniform_motion(ratio):
+    """A free, unstressed closed chamber gliding at a uniform velocity (no force on it): BDF2 is
+    exact for linear motion at any step ratio, so a step of ``ratio`` x the last one -- after a
+    growth (1.5) or a cut (1/4, and the 1e-4 of repeated cuts) -- moves it by dt v and keeps v.
+    The constant-step formula read the older state as one short step back and gave
+    v (3 dt - dt_prev) / (2 dt) instead: -5000 v at 1e-4."""
+    from seadeploy.physics.inflation.membrane.effects.base import EffectSet
+    from seadeploy.physics.inflation.membrane.fluid import FluidLaw
+    from seadeploy.physics.inflation.membrane.integrators import (
+        ImplicitIntegrator,
+        MembraneState,
+        StepControl,
+    )
+    from seadeploy.physics.inflation.membrane.mesh import mesh_octahedron_sphere
+
+    mesh = mesh_octahedron_sphere(0.01, 2)
+    model = build_model(mesh, FilmSpec())
+    fluid = FluidLaw("linear", 1025.0)
+    integ = ImplicitIntegrator(model, EffectSet([]), fluid,
+                               StepControl(scheme="bdf2", force_rtol=1e-3),  # the tier's default
+                               node_mass_kg=model.film_mass_kg)
+    integ.set_topology(())
+    integ.vented = np.zeros(1, bool)
+    x0 = mesh.rest_m.copy()
+    v0 = np.tile([0.02, -0.01, 0.005], (mesh.n_nodes, 1))
+    dt_prev = 1e-2
+    mass = integ.volumes(x0) * fluid.rho_kgpm3
+    st = MembraneState(1.0, x0, v0.copy(), mass, np.zeros(1), (), x0 - dt_prev * v0, v0.copy(),
+                       dt_prev)
+    dt = ratio * dt_prev
+    ok, new, _ = integ.step(st, dt, np.zeros(1), lambda p, out, dout: None, "bdf2")
+    assert ok, integ.stats.message
+    assert np.allclose(new.x, x0 + dt * v0, rtol=0, atol=1e-2 * dt * 0.02)  # Newton tolerance
+    assert np.max(np.abs(new.v - v0)) < 0.05 * np.max(np.abs(v0))  # v = alpha dx: ~1/dt x the x error

@@ -30,7 +30,8 @@ class Pattern:
     ``diag_pos`` (n_free,) data position of the diagonal. ``node_pos`` (n_nodes, 9)
     data position of each node's own 3x3 block (-1 where fixed).
     ``border_dofs[g]``, ``border_col[g]``, ``border_row[g]``: free DOFs touched by
-    group g and the positions of (dof, N+g) and (N+g, dof); ``border_diag[g]``.
+    group g and the positions of (dof, N+g) and (N+g, dof); ``border_diag[g]``;
+    ``border_pair_pos[k]`` the positions of (N+a, N+b) and (N+b, N+a) of coupled pair k.
     """
 
     n_free: int
@@ -45,6 +46,7 @@ class Pattern:
     border_col: list
     border_row: list
     border_diag: np.ndarray
+    border_pair_pos: np.ndarray = None
 
     @property
     def n(self) -> int:
@@ -59,10 +61,12 @@ class Pattern:
 
 
 def build_pattern(tris: np.ndarray, node_dof: np.ndarray, fixed_dofnode: np.ndarray,
-                  tri_group: np.ndarray, n_border: int) -> Pattern:
+                  tri_group: np.ndarray, n_border: int, border_pairs=()) -> Pattern:
     """Build the pattern. ``node_dof`` maps node -> DOF node (ties share one);
     ``fixed_dofnode`` (n_dofnodes, 3) marks fixed DOFs; ``tri_group`` the bordering
-    group of each triangle (-1 none); ``n_border`` the number of pressure unknowns."""
+    group of each triangle (-1 none); ``n_border`` the number of pressure unknowns;
+    ``border_pairs`` pairs of groups whose pressures couple (orifices): entries (a, b)
+    and (b, a) of the pressure block, positions in ``border_pair_pos``."""
     nd = fixed_dofnode.shape[0]
     free_d = -np.ones(nd * 3, np.int64)
     fm = ~fixed_dofnode.ravel()
@@ -84,6 +88,9 @@ def build_pattern(tris: np.ndarray, node_dof: np.ndarray, fixed_dofnode: np.ndar
         bd.append(d)
         gi = n_free + g
         keys += [gi * N + d, d * N + gi, np.array([gi * N + gi])]
+    for a, b in border_pairs:
+        ia, ib = n_free + a, n_free + b
+        keys.append(np.array([ia * N + ib, ib * N + ia], np.int64))
     allk = np.unique(np.concatenate(keys))
     cols = allk // N
     rows = allk % N
@@ -112,8 +119,12 @@ def build_pattern(tris: np.ndarray, node_dof: np.ndarray, fixed_dofnode: np.ndar
         bcol.append(pos(d, np.full(len(d), gi)))
         brow.append(pos(np.full(len(d), gi), d))
         bdiag[g] = pos(np.array([gi]), np.array([gi]))[0]
+    bpair = np.zeros((len(border_pairs), 2), np.int64)
+    for k, (a, b) in enumerate(border_pairs):
+        ia, ib = n_free + a, n_free + b
+        bpair[k] = pos(np.array([ia, ib]), np.array([ib, ia]))
     return Pattern(n_free, n_border, indptr, rows.astype(np.int32), free_of, ep, pos(diag, diag),
-                   npos, bd, bcol, brow, bdiag)
+                   npos, bd, bcol, brow, bdiag, bpair)
 
 
 @njit(cache=True)

@@ -20,7 +20,7 @@ from seadeploy.physics.inflation.membrane.energy import (
 )
 from seadeploy.physics.inflation.membrane.mesh import MembraneMesh
 
-__all__ = ["MembraneModel", "Topology", "build_model", "build_topology", "law_code"]
+__all__ = ["MembraneModel", "Topology", "build_model", "build_topology", "cap_fan", "law_code"]
 
 
 @dataclass(frozen=True)
@@ -96,6 +96,10 @@ class Topology:
 
     ``node_dof`` node -> DOF node (tied pairs share one); ``held`` which ties hold;
     ``chamber_group`` chamber -> CV group; ``tri_group`` triangle -> group.
+    ``vol_tris`` / ``vol_group`` the triangles that bound the control volumes: the mesh's,
+    then (tie flow ``orifice``) the caps that close each released tie's opening, once per
+    side with opposite orientation; ``orifices`` per released tie (group a, group b, rows
+    of its cap in ``vol_tris`` facing out of a).
     """
 
     held: tuple[bool, ...]
@@ -105,11 +109,25 @@ class Topology:
     tri_group: np.ndarray
     n_groups: int
     pattern: Pattern
+    vol_tris: np.ndarray = None
+    vol_group: np.ndarray = None
+    orifices: tuple = ()
+
+
+def cap_fan(loop: np.ndarray) -> np.ndarray:
+    """Triangles fanned from the loop's first node over the loop (its orientation)."""
+    k = np.arange(1, len(loop) - 1)
+    return np.c_[np.full(len(k), loop[0]), loop[k], loop[k + 1]].astype(np.int64)
 
 
 def build_topology(model: MembraneModel, held: tuple[bool, ...], *, bordered: bool,
-                   chambers_as_groups: bool = True) -> Topology:
-    """DOF merging for held ties, chamber grouping across released ties, pattern."""
+                   tie_flow: str = "merge") -> Topology:
+    """DOF merging for held ties, control-volume groups, pattern.
+
+    A released tie either merges its two chambers into one group (``merge``) or leaves them
+    two groups joined by an orifice (``orifice``): the opening is closed, for each side's
+    volume, by a cap fanned over the tie's loop (the two caps cancel in the sum, so the two
+    volumes add up exactly to the merged one)."""
     mesh = model.mesh
     n = mesh.n_nodes
     parent = np.arange(n)
@@ -121,12 +139,33 @@ def build_topology(model: MembraneModel, held: tuple[bool, ...], *, bordered: bo
     np.logical_or.at(fixed, node_dof, mesh.fixed)
     nch = max(mesh.n_chambers, 1)
     cg = np.arange(nch)
-    for h, (a, b) in zip(held, mesh.tie_chambers):
-        if not h:
-            ga, gb = cg[a], cg[b]
-            cg[cg == gb] = ga
+    if tie_flow == "merge":
+        for h, (a, b) in zip(held, mesh.tie_chambers):
+            if not h:
+                ga, gb = cg[a], cg[b]
+                cg[cg == gb] = ga
+    elif tie_flow != "orifice":
+        raise ValueError(f"tie_flow must be 'orifice' or 'merge', not {tie_flow!r}")
     _, cg = np.unique(cg, return_inverse=True)
     ng = int(cg.max()) + 1
     tri_group = np.where(mesh.chamber >= 0, cg[np.maximum(mesh.chamber, 0)], -1).astype(np.int64)
-    pat = build_pattern(mesh.triangles, node_dof, fixed, tri_group, ng if bordered else 0)
-    return Topology(tuple(held), node_dof, fixed, cg.astype(np.int64), tri_group, ng, pat)
+    vt, vg, orifices = [mesh.triangles], [tri_group], []
+    if tie_flow == "orifice":
+        if len(mesh.tie_loops) != len(mesh.ties):
+            raise ValueError("tie_flow 'orifice' needs the mesh's tie loops (mesh_bladder gives them)")
+        m = len(mesh.triangles)
+        for h, (a, b), loop in zip(held, mesh.tie_chambers, mesh.tie_loops):
+            if h:
+                continue
+            cap = cap_fan(loop)
+            rows = np.arange(m, m + len(cap))
+            vt += [cap, cap[:, ::-1]]
+            vg += [np.full(len(cap), cg[a]), np.full(len(cap), cg[b])]
+            orifices.append((int(cg[a]), int(cg[b]), rows))
+            m += 2 * len(cap)
+    vol_tris = np.ascontiguousarray(np.concatenate(vt), np.int64)
+    vol_group = np.ascontiguousarray(np.concatenate(vg), np.int64)
+    pat = build_pattern(vol_tris, node_dof, fixed, vol_group, ng if bordered else 0,
+                        border_pairs=[(ga, gb) for ga, gb, _ in orifices] if bordered else ())
+    return Topology(tuple(held), node_dof, fixed, cg.astype(np.int64), tri_group, ng, pat,
+                    vol_tris, vol_group, tuple(orifices))

@@ -13,6 +13,11 @@ the incompressible limit is regular in the bordered Newton system
 
 ``rho`` is the fluid density at ambient (absolute ``p_a``): in-situ seawater
 for water pumped from the sea, ``p_a M / (R T)`` for air.
+
+Between two chambers joined by a released fold tie the fluid passes an orifice
+(:func:`orifice_flow`): the sharp-edged orifice law ``q = C_d A sqrt(2 rho |dp|)``
+(mass flow, toward the lower pressure), regularised below ``dp0`` into a laminar
+branch so that its derivative stays finite at ``dp = 0``.
 """
 
 from __future__ import annotations
@@ -22,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["FluidLaw", "FLUID_LAWS", "air_density_kgpm3"]
+__all__ = ["FluidLaw", "FLUID_LAWS", "air_density_kgpm3", "orifice_flow"]
 
 FLUID_LAWS = ("linear", "incompressible", "ideal_gas_isothermal", "ideal_gas_adiabatic")
 _R_AIR = 287.05  # J/(kg K), specific gas constant of dry air
@@ -31,6 +36,19 @@ _R_AIR = 287.05  # J/(kg K), specific gas constant of dry air
 def air_density_kgpm3(pressure_abs_Pa: float, temperature_C: float) -> float:
     """Ideal-gas density of dry air."""
     return pressure_abs_Pa / (_R_AIR * (temperature_C + 273.15))
+
+
+def orifice_flow(dp_Pa, conductance, dp0_Pa: float):
+    """Mass flow (kg/s) driven by ``dp`` through an orifice, and its derivative in ``dp``.
+
+    ``conductance = C_d A sqrt(2 rho)`` (kg^(1/2) m^(1/2)); the flow is
+    ``conductance dp / (dp^2 + dp0^2)^(1/4)``: ``conductance sqrt(|dp|) sign(dp)`` for
+    ``|dp| >> dp0`` (the orifice law), linear in ``dp`` below (laminar)."""
+    dp = np.asarray(dp_Pa, float)
+    r = dp * dp + dp0_Pa * dp0_Pa
+    q = conductance * dp * r ** -0.25
+    dq = conductance * (0.5 * dp * dp + dp0_Pa * dp0_Pa) * r ** -1.25
+    return q, dq
 
 
 @dataclass(frozen=True)

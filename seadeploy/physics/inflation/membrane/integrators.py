@@ -39,7 +39,7 @@ from seadeploy.physics.inflation.membrane.assembly import (
 from seadeploy.physics.inflation.membrane.builder import MembraneModel, Topology, build_topology
 from seadeploy.physics.inflation.membrane.effects.base import EffectContext, EffectSet
 from seadeploy.physics.inflation.membrane.energy import membrane_eval
-from seadeploy.physics.inflation.membrane.fluid import FluidLaw
+from seadeploy.physics.inflation.membrane.fluid import FluidLaw, orifice_flow
 from seadeploy.physics.inflation.membrane.linsolve import make_linear_solver
 from seadeploy.physics.inflation.membrane.volume import (
     add_pressure_hessian,
@@ -67,6 +67,7 @@ class MembraneState:
     held: tuple
     x_prev: np.ndarray | None = None
     v_prev: np.ndarray | None = None
+    dt_prev: float | None = None
 
 
 @dataclass
@@ -98,8 +99,14 @@ class ImplicitIntegrator:
     """One implicit step ``step(state, dt, mass_in_kg)`` on a model + effects + fluid."""
 
     def __init__(self, model: MembraneModel, effects: EffectSet, fluid: FluidLaw,
-                 control: StepControl, *, node_mass_kg: np.ndarray):
+                 control: StepControl, *, node_mass_kg: np.ndarray, tie_flow: str = "merge",
+                 orifice_cd: float = 0.61, orifice_dp0_Pa: float = 1.0):
         self.model = model
+        self.tie_flow = tie_flow
+        self.orifice_cd = orifice_cd
+        self.orifice_dp0 = orifice_dp0_Pa
+        self._orifice_c = np.zeros(0)
+        self._orifice_rho = np.zeros(0)
         self.effects = effects
         self.fluid = fluid
         self.ctl = control
@@ -121,13 +128,15 @@ class ImplicitIntegrator:
         self._step_token = 0
         self._union_token = -1
         self._block_of: list = []  # per coupling: its pairs' node-pair blocks (P, 16)
+        self._coupled: list = []  # per coupling: the node quadruples the block maps are for
         self._uk = None
         self.hydro = next((e for e in effects if hasattr(e, "bind")), None)
 
     # topology ---------------------------------------------------------------------
     def set_topology(self, held: tuple) -> Topology:
-        self.topo = build_topology(self.model, held, bordered=True)
+        self.topo = build_topology(self.model, held, bordered=True, tie_flow=self.tie_flow)
         pat = self.topo.pattern
+        self.hv = np.zeros((len(self.topo.vol_tris), 9, 9))
         self.data = np.zeros(pat.nnz)
         self.rf = np.zeros(pat.n_free)
         self.origin = np.zeros((self.topo.n_groups, 3))
@@ -143,11 +152,49 @@ class ImplicitIntegrator:
 
     def volumes(self, x: np.ndarray) -> np.ndarray:
         """Group volumes about the group centroids of ``x``."""
-        o = np.zeros((self.topo.n_groups, 3))
-        group_centroids(x, self.model.triangles, self.topo.tri_group, self.topo.n_groups, o)
-        v = np.zeros(self.topo.n_groups)
-        group_volumes(x, self.model.triangles, self.topo.tri_group, o, v)
+        topo = self.topo
+        o = np.zeros((topo.n_groups, 3))
+        group_centroids(x, topo.vol_tris, topo.vol_group, topo.n_groups, o)
+        v = np.zeros(topo.n_groups)
+        group_volumes(x, topo.vol_tris, topo.vol_group, o, v)
         return v
+
+    def orifice_conductances(self, x: np.ndarray, mass_kg: np.ndarray) -> np.ndarray:
+        """``C_d A sqrt(2 rho)`` of each released tie's opening at ``x``: ``A`` the norm of its
+        cap's vector area (the opening seen along the flow), ``rho`` the two chambers' mean
+        fluid density."""
+        topo = self.topo
+        self._orifice_rho = np.zeros(len(topo.orifices))
+        if not topo.orifices:
+            return np.zeros(0)
+        vol = self.volumes(x)
+        out = np.zeros(len(topo.orifices))
+        for k, (ga, gb, rows) in enumerate(topo.orifices):
+            t = topo.vol_tris[rows]
+            a = x[t[:, 0]]
+            area = 0.5 * np.linalg.norm(np.cross(x[t[:, 1]] - a, x[t[:, 2]] - a).sum(axis=0))
+            rho = (mass_kg[ga] + mass_kg[gb]) / max(vol[ga] + vol[gb], 1e-300)
+            self._orifice_rho[k] = rho
+            out[k] = self.orifice_cd * area * math.sqrt(2.0 * max(rho, 0.0))
+        return out
+
+    def orifice_flows(self, p: np.ndarray):
+        """Net mass inflow of each group through the orifices at pressures ``p`` (kg/s), the
+        diagonal of its derivative, and each orifice's flow derivative (toward its group a:
+        d q_a / d p_b = d q_b / d p_a)."""
+        topo = self.topo
+        net = np.zeros(topo.n_groups)
+        dnet = np.zeros(topo.n_groups)
+        if not topo.orifices:
+            return net, dnet, np.zeros(0), np.zeros(0)
+        ga = np.array([o[0] for o in topo.orifices])
+        gb = np.array([o[1] for o in topo.orifices])
+        q, dq = orifice_flow(p[gb] - p[ga], self._orifice_c, self.orifice_dp0)  # b -> a
+        np.add.at(net, ga, q)
+        np.add.at(net, gb, -q)
+        np.add.at(dnet, ga, -dq)
+        np.add.at(dnet, gb, -dq)
+        return net, dnet, q, dq
 
     def strain_energy(self, x: np.ndarray) -> float:
         mdl = self.model
@@ -159,14 +206,14 @@ class ImplicitIntegrator:
                   want_matrix):
         mdl, topo = self.model, self.topo
         pat = topo.pattern
-        tris = mdl.triangles
+        tris, vgrp = topo.vol_tris, topo.vol_group
         g = self.gnode
         g[:] = 0.0
         if want_matrix:
             self.hv[:] = 0.0
-        membrane_eval(x, tris, mdl.Dminv, mdl.area, mdl.thick, mdl.law, mdl.E_Pa, mdl.nu,
+        membrane_eval(x, mdl.triangles, mdl.Dminv, mdl.area, mdl.thick, mdl.law, mdl.E_Pa, mdl.nu,
                       mdl.delta, mdl.D, 2 if want_matrix else 1, g, self.hv, self.s1)
-        group_volume_grads(x, tris, topo.tri_group, self.origin, -p, g)
+        group_volume_grads(x, tris, vgrp, self.origin, -p, g)
         g += (alpha * alpha) * self.M[:, None] * (x - x_hat)
         v = alpha * (x - x_hat_v)
         self.blocks[:] = 0.0
@@ -179,22 +226,24 @@ class ImplicitIntegrator:
         ctx_energy.update(ctx.energy)
         ctx_energy["_power"] = sum(ctx.power.values())
         gather_free(g, pat.free_of, self.rf)
-        group_volumes(x, tris, topo.tri_group, self.origin, self.vol)
-        m = m_pred + dm_dp * (p - 0.0)
+        group_volumes(x, tris, vgrp, self.origin, self.vol)
+        # fluid mass (backward Euler): pumped + leaked (linear in p) + through the orifices
+        net, dnet, _q, dq = self.orifice_flows(p)
+        m = m_pred + dm_dp * p + dt * net
         vf, dvf_dp, dvf_dm = self.fluid.volume(m, p)
         rg = self.vol - vf
-        comp = -(dvf_dp + dvf_dm * dm_dp)  # >= 0
+        comp = -(dvf_dp + dvf_dm * (dm_dp + dt * dnet))  # >= 0
         # a vented (never-filled) chamber is open to ambient: its equation is p = 0
         rg = np.where(self.vented, -p / self.ctl.pressure_scale_Pa ** 2, rg)
         if want_matrix:
             self.data[:] = 0.0
-            add_pressure_hessian(x, tris, topo.tri_group, self.origin, -p, self.hv)
+            add_pressure_hessian(x, tris, vgrp, self.origin, -p, self.hv)
             scatter_elements(self.data, pat.elem_pos, self.hv)
             scatter_diag(self.data, pat.diag_pos, (alpha * alpha) * self.Mfree)
             scatter_node_blocks(self.data, pat.node_pos, self.blocks, self.active)
             Ps = self.ctl.pressure_scale_Pa
             for k in range(topo.n_groups):
-                group_volume_grad_dense(x, tris, topo.tri_group, self.origin, k, self.gtmp)
+                group_volume_grad_dense(x, tris, vgrp, self.origin, k, self.gtmp)
                 gf = np.zeros(pat.n_free)
                 gather_free(self.gtmp, pat.free_of, gf)
                 d = pat.border_dofs[k]
@@ -205,6 +254,11 @@ class ImplicitIntegrator:
                 else:
                     self.data[pat.border_row[k]] = -gf[d] * Ps
                     self.data[pat.border_diag[k]] = -comp[k] * Ps * Ps
+            # orifice k couples its two pressures: -Ps^2 dt dVf/dm dq/d(dp) [[1, -1], [-1, 1]]
+            # on the pressure block (symmetrised: the two sides' dVf/dm differ by dp / K)
+            for k, (ga, gb, _rows) in enumerate(topo.orifices):
+                w = 0.5 * (dvf_dm[ga] + dvf_dm[gb]) * dt * dq[k] * Ps * Ps
+                self.data[pat.border_pair_pos[k]] = 0.0 if (self.vented[ga] or self.vented[gb]) else w
         return rg, comp, m
 
     def _matrix(self):
@@ -216,8 +270,11 @@ class ImplicitIntegrator:
         pat = self.topo.pattern
         if not self.coupling:
             return pat.matrix(self.data)
-        if self._union_token != self._step_token or len(self.coupling) != len(self._block_of) or any(
-                len(c[0]) != len(q) for c, q in zip(self.coupling, self._block_of)):
+        # the couplings carry only the pairs within reach at this iterate: the block maps hold
+        # while the very same pairs come back (an equal count is not enough)
+        if self._union_token != self._step_token or len(self.coupling) != len(self._coupled) or any(
+                c[0] is not q and not np.array_equal(c[0], q)
+                for c, q in zip(self.coupling, self._coupled)):
             self._build_union()
         A = self._u_mat
         data = A.data
@@ -234,10 +291,9 @@ class ImplicitIntegrator:
         """Union pattern of the base matrix and the couplings, built at the node-pair level: the
         couplings' node pairs (16 per pair, few distinct) map to 3 x 3 blocks of positions. When
         a step's node pairs all lie in the last union, that union (and the direct solver's
-        analysis of it) is kept; otherwise it is rebuilt from the base and the current pairs
-        only (so the fill never accumulates every pair ever seen)."""
-        pat = self.topo.pattern
-        n = pat.n
+        analysis of it) is kept; otherwise it is rebuilt: within a step from the last union and
+        the current pairs, at a step's first rebuild from the base and the current pairs only
+        (so the fill never accumulates every pair ever seen)."""
         N = self.model.n_nodes
         nodes = np.concatenate([c[0] for c in self.coupling]).astype(np.int64)
         P = len(nodes)
@@ -247,26 +303,15 @@ class ImplicitIntegrator:
                 self._uk[np.minimum(np.searchsorted(self._uk, uk), len(self._uk) - 1)] == uk):
             blockpos = self._blockpos[np.searchsorted(self._uk, uk)]
         else:
-            fo = pat.free_of
-            comp = np.arange(3)
-            r = fo[3 * (uk // N)[:, None, None] + comp[None, :, None]]
-            c = fo[3 * (uk % N)[:, None, None] + comp[None, None, :]]
-            r, c = np.broadcast_arrays(r, c)
-            valid = (r >= 0) & (c >= 0)
-            ck = np.where(valid, c.astype(np.int64) * n + r, -1)
-            bk = self._base_keys
-            ckv = ck[valid]
-            pos = np.minimum(np.searchsorted(bk, ckv), len(bk) - 1)
-            new = np.unique(ckv[bk[pos] != ckv])  # tied nodes share DOFs: dedupe
-            keys = np.insert(bk, np.searchsorted(bk, new), new)
-            self._pos_base = np.arange(len(bk)) + np.searchsorted(new, bk)
-            blockpos = np.full(ck.shape, -1, np.int64)
-            blockpos[valid] = np.searchsorted(keys, ckv)
-            indices = (keys % n).astype(np.int32)
-            indptr = np.zeros(n + 1, np.int32)
-            np.cumsum(np.bincount(keys // n, minlength=n), out=indptr[1:])
-            self._u_mat = sp.csc_matrix((np.zeros(len(keys)), indices, indptr), shape=(n, n))
-            self._uk, self._blockpos = uk, blockpos
+            # within a step the union only grows (pairs switch on and off across iterations:
+            # each new union is a new analysis of the factor); a new step starts from its pairs
+            if self._uk is not None and self._union_token == self._step_token:
+                uk_all = np.union1d(uk, self._uk)
+                self._build_pattern(uk_all)
+                blockpos = self._blockpos[np.searchsorted(self._uk, uk)]
+            else:
+                self._build_pattern(uk)
+                blockpos = self._blockpos
         # pair p's node pair (a, b) is block inv[p, 4 a + b] of ``blockpos``
         self._blockpos_step = np.ascontiguousarray(blockpos)
         block_of = inv.reshape(P, 16).astype(np.int64)
@@ -275,7 +320,36 @@ class ImplicitIntegrator:
         for c in self.coupling:
             self._block_of.append(np.ascontiguousarray(block_of[o:o + len(c[0])]))
             o += len(c[0])
+        self._coupled = [c[0] for c in self.coupling]
         self._union_token = self._step_token
+
+    def _build_pattern(self, uk):
+        """Union of the base pattern and the 3 x 3 blocks of the node pairs ``uk`` (sorted keys
+        a * n_nodes + b); sets the union matrix, the base entries' positions in it and each node
+        pair's block positions."""
+        pat = self.topo.pattern
+        n = pat.n
+        N = self.model.n_nodes
+        fo = pat.free_of
+        comp = np.arange(3)
+        r = fo[3 * (uk // N)[:, None, None] + comp[None, :, None]]
+        c = fo[3 * (uk % N)[:, None, None] + comp[None, None, :]]
+        r, c = np.broadcast_arrays(r, c)
+        valid = (r >= 0) & (c >= 0)
+        ck = np.where(valid, c.astype(np.int64) * n + r, -1)
+        bk = self._base_keys
+        ckv = ck[valid]
+        pos = np.minimum(np.searchsorted(bk, ckv), len(bk) - 1)
+        new = np.unique(ckv[bk[pos] != ckv])  # tied nodes share DOFs: dedupe
+        keys = np.insert(bk, np.searchsorted(bk, new), new)
+        self._pos_base = np.arange(len(bk)) + np.searchsorted(new, bk)
+        blockpos = np.full(ck.shape, -1, np.int64)
+        blockpos[valid] = np.searchsorted(keys, ckv)
+        indices = (keys % n).astype(np.int32)
+        indptr = np.zeros(n + 1, np.int32)
+        np.cumsum(np.bincount(keys // n, minlength=n), out=indptr[1:])
+        self._u_mat = sp.csc_matrix((np.zeros(len(keys)), indices, indptr), shape=(n, n))
+        self._uk, self._blockpos = uk, blockpos
 
     def _merit(self, rf, rg, fscale, kref):
         a = float(np.max(np.abs(rf))) / fscale if rf.size else 0.0
@@ -291,17 +365,26 @@ class ImplicitIntegrator:
         mdl, topo, ctl = self.model, self.topo, self.ctl
         pat = topo.pattern
         if scheme == "bdf2" and st.x_prev is not None:
-            alpha = 1.5 / dt
-            x_hat_v = (4.0 * st.x - st.x_prev) / 3.0
-            v_hat = (4.0 * st.v - st.v_prev) / 3.0
+            # variable-step BDF2 (w = dt / dt_prev): x' = alpha (x - x_hat_v) with
+            # alpha = (1 + 2w) / ((1 + w) dt), x_hat_v = ((1 + w)^2 x_n - w^2 x_n-1) / (1 + 2w);
+            # w = 1 is the constant-step 3/(2 dt), (4 x_n - x_n-1) / 3. (The constant-step formula
+            # after a cut reads the older state as one short step back: a velocity of
+            # (x_n-1 - x_n) / (2 dt) that no cut can make small.) Stable for w < 1 + sqrt(2).
+            w = dt / st.dt_prev if st.dt_prev else 1.0
+            c0, c1 = (1.0 + w) ** 2 / (1.0 + 2.0 * w), w * w / (1.0 + 2.0 * w)
+            alpha = (1.0 + 2.0 * w) / ((1.0 + w) * dt)
+            x_hat_v = c0 * st.x - c1 * st.x_prev
+            v_hat = c0 * st.v - c1 * st.v_prev
         else:
             alpha = 1.0 / dt
             x_hat_v = st.x
             v_hat = st.v
         x_hat = x_hat_v + v_hat / alpha
-        group_centroids(st.x, mdl.triangles, topo.tri_group, topo.n_groups, self.origin)
+        group_centroids(st.x, topo.vol_tris, topo.vol_group, topo.n_groups, self.origin)
         if self.hydro is not None:
-            self.hydro.bind(mdl.triangles, topo.tri_group, self.origin, topo.n_groups)
+            self.hydro.bind(topo.vol_tris, topo.vol_group, self.origin, topo.n_groups)
+        # the openings' areas and the fluid's density are taken at the step's start
+        self._orifice_c = self.orifice_conductances(st.x, st.mass_kg)
         self.effects.begin_step(st.x)
         self._step_token += 1
         # start Newton from a damped velocity extrapolation (a full one after a snap-through of
@@ -415,9 +498,13 @@ class ImplicitIntegrator:
         # final energies at the converged state (residual call refreshed ctx energies)
         v_new = alpha * (x - x_hat_v)
         new = MembraneState(st.t_s + dt, x, v_new, m.copy(), p.copy(), st.held, st.x.copy(),
-                            st.v.copy())
+                            st.v.copy(), dt)
         en["_max_stress"] = float(np.max(self.s1)) if self.s1.size else 0.0
         # burst is judged on the film's bulk (90th percentile), not on one distorted element
         en["_burst_stress"] = float(np.percentile(self.s1, 90.0)) if self.s1.size else 0.0
         en["_leak_kg"] = float(np.sum(m - m_base))
+        if topo.orifices:  # energy the jets dissipate: flow x pressure drop / density
+            _net, _dnet, q, _dq = self.orifice_flows(p)
+            drop = np.array([p[gb] - p[ga] for ga, gb, _r in topo.orifices])
+            en["_orifice_J"] = dt * float(np.sum(q * drop / np.maximum(self._orifice_rho, 1e-300)))
         return True, new, en

@@ -40,6 +40,9 @@ class MembraneMesh:
     node_sets : named rigid node sets (sealing ends, connectors, hydrophones).
     ties : per fold tie, a (k, 2) array of node pairs merged while the tie holds.
     tie_chambers : per fold tie, the two chambers it separates.
+    tie_loops : per fold tie, the closed loop of nodes its opening is bounded by once it
+        has released (seam node, top-sheet tie nodes, seam node, bottom-sheet tie nodes
+        back), ordered so that a fan over it faces out of the tie's first chamber.
     contact_ref_m : (n, 3) positions in which rest distance excludes contact pairs (the
         same patch of film); default ``rest_m``. The bladder uses the position along the
         tube only: its stacked fold layers contact each other, the two sheets of one
@@ -62,6 +65,7 @@ class MembraneMesh:
     node_sets: dict = field(default_factory=dict)
     ties: tuple = ()
     tie_chambers: tuple = ()
+    tie_loops: tuple = ()
     contact_ref_m: np.ndarray | None = None
     node_layer: np.ndarray | None = None
     tri_layer: np.ndarray | None = None
@@ -377,12 +381,16 @@ def mesh_bladder(flat_width_m: float, segments_m: tuple[float, ...], element_siz
     fixed[inlet] = True
     ties = []
     tie_ch = []
+    loops = []
     # rigid sets in order along the tube: sealing end, the tie lines (connectors), far end
     sets = {"inlet_end": np.unique(np.r_[idx_top[0], idx_bot[0]])}
     for k, t in enumerate(ties_s):
         i = int(np.argmin(np.abs(s_lines - t)))
         ties.append(np.c_[idx_top[i, 1:-1], idx_bot[i, 1:-1]])
         tie_ch.append((k, k + 1))
+        # across the tube (+y) on the bottom sheet, back (-y) on the top one: seen from the
+        # tie's first chamber (s < t) the loop turns counter-clockwise about +s
+        loops.append(np.r_[idx_bot[i, :], idx_top[i, -2:0:-1]].astype(np.int64))
         sets[f"tie_{k + 1}"] = np.unique(np.r_[idx_top[i], idx_bot[i]])
     sets["far_end"] = np.unique(np.r_[idx_top[-1], idx_bot[-1]])
     axis = np.tile([1.0, 0.0, 0.0], (len(tris), 1))
@@ -391,7 +399,8 @@ def mesh_bladder(flat_width_m: float, segments_m: tuple[float, ...], element_siz
     cref = np.c_[rest[:, 0], np.zeros(n_nodes), np.zeros(n_nodes)]
     return MembraneMesh(rest, x0, tris, chamber, fixed, axis, element_size_m,
                         node_sets=sets, origin_set="inlet_end",
-                        ties=tuple(ties), tie_chambers=tuple(tie_ch), contact_ref_m=cref,
+                        ties=tuple(ties), tie_chambers=tuple(tie_ch), tie_loops=tuple(loops),
+                        contact_ref_m=cref,
                         node_layer=seg.astype(np.int64), tri_layer=chamber.copy())
 
 

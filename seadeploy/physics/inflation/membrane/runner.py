@@ -161,7 +161,9 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
                       force_rtol=spec.newton_force_rtol, pressure_tol_Pa=spec.newton_pressure_tol_Pa,
                       linear_solver=spec.linear_solver, merit_slack=spec.newton_merit_slack,
                       predictor_fraction=spec.predictor_fraction)
-    integ = ImplicitIntegrator(model, eff, fl, ctl, node_mass_kg=node_mass)
+    integ = ImplicitIntegrator(model, eff, fl, ctl, node_mass_kg=node_mass, tie_flow=spec.tie_flow,
+                               orifice_cd=spec.tie_orifice_discharge_coefficient,
+                               orifice_dp0_Pa=spec.tie_orifice_laminar_Pa)
     held = tuple(True for _ in mesh.ties)
     topo = integ.set_topology(held)
     x0 = mesh.x0_m.astype(float).copy()
@@ -199,6 +201,7 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
     diss = 0.0
     ke = 0.0
     jump_ke = 0.0
+    orifice_J = 0.0
     pot0 = None
     pot = 0.0
     peak_p = float(np.max(p_g)) if p_g.size else 0.0
@@ -245,6 +248,7 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
         vol_new = integ.volumes(new.x)
         work_p += float(np.sum(0.5 * (st.pressure_Pa + new.pressure_Pa) * (vol_new - vol_prev)))
         diss += h * en.get("_power", 0.0)
+        orifice_J += en.get("_orifice_J", 0.0)
         pot = sum(v for k, v in en.items() if not k.startswith("_"))
         if pot0 is None:
             pot0 = pot
@@ -299,11 +303,12 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
             vol_prev = integ.volumes(st.x)
             p_g = np.array([fl.pressure(mass_g[k], v) for k, v in enumerate(vol_prev)])
             integ.vented = mass_g <= 0.0
-            st = MembraneState(st.t_s, st.x, st.v, mass_g, p_g, tuple(new_held), st.x_prev, st.v_prev)
+            st = MembraneState(st.t_s, st.x, st.v, mass_g, p_g, tuple(new_held), st.x_prev, st.v_prev,
+                               st.dt_prev)
         cooldown = released
         inlet_g = topo.chamber_group[setup.inlet_chamber]
         if (not deployed and not released and all(not hh for hh in st.held)
-                and st.pressure_Pa[inlet_g] >= deploy_p
+                and float(np.min(st.pressure_Pa)) >= deploy_p
                 and (setup.deploy_volume_m3 is None or float(np.sum(vol_prev)) >= setup.deploy_volume_m3)):
             # deployed once the whole tube holds the pressure (sustained, as for the ties)
             taut_since = st.t_s - h if taut_since is None else taut_since
@@ -357,6 +362,7 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
                           "pressure_work_J": work_p, "strain_energy_J": e_strain - e_strain0,
                           "kinetic_energy_J": ke, "dissipated_J": diss,
                           "potential_J": pot - (pot0 or 0.0), "velocity_jump_J": jump_ke,
+                          "orifice_dissipation_J": orifice_J,
                           "n_elements": len(mesh.triangles),
                           "final_x_m": st.x}
     for e in eff:
@@ -369,10 +375,14 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
 
 
 def _chamber_volumes(integ: ImplicitIntegrator, x: np.ndarray) -> np.ndarray:
-    """Volume of each chamber's own triangles about its group centroid (exact while its
-    ties hold; an approximation of the share of a merged group after release)."""
+    """Volume of each chamber: its control volume's where each chamber is one (tie flow
+    ``orifice``: exact, released ties capped), else its own triangles' about their centroid
+    (exact while its ties hold; an approximation of the share of a merged group after release)."""
     from seadeploy.physics.inflation.membrane.volume import group_centroids, group_volumes
 
+    topo = integ.topo
+    if integ.tie_flow == "orifice" and topo.n_groups == len(topo.chamber_group):
+        return integ.volumes(x)[topo.chamber_group]
     mesh = integ.model.mesh
     nch = max(mesh.n_chambers, 1)
     o = np.zeros((nch, 3))

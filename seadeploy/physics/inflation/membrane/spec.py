@@ -73,6 +73,18 @@ class InflationMembraneSpec(FrozenSpec):
         1.0e-5, description="strain width of the smoothed tension-field transitions (-)")
     mass_scaling: PositiveFloat = Field(
         1.0, description="explicit tier: film mass multiplier (>= 1) to lift the stable step (-)")
+    tie_flow: Literal["merge", "orifice"] = Field(
+        "merge", description="fluid across a released fold tie: merge (one control volume at once: "
+                             "the pressures equalise instantly) or orifice (the two chambers stay "
+                             "control volumes of their own, exchanging mass through the opening at "
+                             "the orifice law q = C_d A sqrt(2 rho dp), A the area of the opening "
+                             "as the sheets part); the explicit integrator merges")
+    tie_orifice_discharge_coefficient: PositiveFloat = Field(
+        0.61, le=1.0, description="discharge coefficient C_d of a released tie's opening (sharp-edged "
+                                  "orifice 0.61) (-)")
+    tie_orifice_laminar_Pa: PositiveFloat = Field(
+        1.0, description="pressure difference below which the orifice law turns linear "
+                         "(regularisation at zero flow) (Pa)")
     tie_release_hold_s: NonNegativeFloat = Field(
         0.05, description="a fold tie releases once the upstream gauge pressure has stayed at or "
                           "above the tube's tie_release_pressure_Pa for this long (s)")

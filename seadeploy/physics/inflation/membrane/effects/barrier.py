@@ -138,16 +138,36 @@ def _select(raw, n_raw, kind, x, tris, edges, node_layer, tri_layer, edge_layer,
 
 
 @njit(cache=True)
-def barrier_kernel(x, nodes, kinds, dhat, kappa, g, w_out, n_out, k_out):
+def _distance_bound(x, x_ref, d_ref, nodes):
+    """Lower bound of a pair's distance at x from its distance ``d_ref`` at ``x_ref``: every point
+    of a primitive moved at most as far as its farthest node, so the distance fell by at most
+    twice the pair's largest node displacement (negative ``d_ref``: no bound)."""
+    if d_ref < 0.0:
+        return -1.0
+    m2 = 0.0
+    for a in range(4):
+        na = nodes[a]
+        m2 = max(m2, (x[na, 0] - x_ref[na, 0]) ** 2 + (x[na, 1] - x_ref[na, 1]) ** 2
+                 + (x[na, 2] - x_ref[na, 2]) ** 2)
+    return d_ref - 2.0 * math.sqrt(m2)
+
+
+@njit(cache=True)
+def barrier_kernel(x, nodes, kinds, dhat, kappa, g, w_out, n_out, k_out, x_ref, d_ref):
     """Barrier of every pair: adds its gradient to ``g``, writes weights, unit separation and
-    the Gauss-Newton stiffness ``b''`` (zero beyond dhat). Returns (energy, smallest distance);
-    the energy is infinite if a pair touches."""
+    the Gauss-Newton stiffness ``b''`` (zero beyond dhat). Returns (energy, smallest distance
+    evaluated); the energy is infinite if a pair touches. A pair that was ``d_ref`` apart at
+    ``x_ref`` and cannot have come within dhat since (:func:`_distance_bound`) carries nothing
+    and is not evaluated (``k_out`` 0)."""
     energy = 0.0
     dmin = math.inf
     w = np.empty(4)
     nrm = np.empty(3)
     X = np.empty((4, 3))
     for q in range(nodes.shape[0]):
+        if _distance_bound(x, x_ref, d_ref[q], nodes[q]) >= dhat:
+            k_out[q] = 0.0
+            continue
         d = pair_geometry(x, nodes[q], kinds[q], w, nrm, X)
         dmin = min(dmin, d)
         e, de, d2e = barrier(d, dhat, kappa)
@@ -167,14 +187,27 @@ def barrier_kernel(x, nodes, kinds, dhat, kappa, g, w_out, n_out, k_out):
 
 
 @njit(cache=True)
-def ccd_kernel(x, dx, nodes, kinds, s, t_max):
-    """Smallest conservative time of impact of the pairs over the motion x -> x + t dx."""
+def ccd_kernel(x, dx, nodes, kinds, s, t_max, x_ref, d_ref):
+    """Smallest conservative time of impact of the pairs over the motion x -> x + t dx.
+
+    A pair that was ``d_ref`` apart at ``x_ref`` (negative: unknown) and cannot close by
+    (1 - s) of its distance bound at x (:func:`_distance_bound`) within the motion (4 x its
+    nodes' largest displacement bounds ACCD's relative motion) is skipped without a distance
+    evaluation."""
     t = t_max
     X = np.empty((4, 3))
     D = np.empty((4, 3))
     Xt = np.empty((4, 3))
     w = np.empty(4)
     for q in range(nodes.shape[0]):
+        d_lo = _distance_bound(x, x_ref, d_ref[q], nodes[q])
+        if d_lo > 0.0:
+            m2 = 0.0
+            for a in range(4):
+                na = nodes[q, a]
+                m2 = max(m2, dx[na, 0] ** 2 + dx[na, 1] ** 2 + dx[na, 2] ** 2)
+            if (1.0 - s) * d_lo >= 4.0 * math.sqrt(m2) * t_max:
+                continue
         for a in range(4):
             for i in range(3):
                 X[a, i] = x[nodes[q, a], i]
@@ -232,6 +265,7 @@ class EffectBarrierContact(MembraneEffect):
         self.ccd_reach = 2.0 * (dhat_m + self.margin)
         self.ccd_nodes, self.ccd_kinds = np.zeros((0, 4), np.int64), np.zeros(0, np.int64)
         self.ccd_keys = np.zeros(0, np.int64)
+        self.ccd_d = np.zeros(0)
         self.ex2 = exclude_m * exclude_m
         self.s = ccd_fraction
         self.z_bed = seabed_z_m
@@ -240,6 +274,7 @@ class EffectBarrierContact(MembraneEffect):
         self.min_distance_m = math.inf
         self.n_ccd_limited = 0
         self._raw = np.zeros((4096, 2), np.int64)
+        self.d_start = np.zeros(0)
         self._set(np.zeros((0, 4), np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64))
 
     def _set(self, nodes, kinds, keys):
@@ -290,11 +325,12 @@ class EffectBarrierContact(MembraneEffect):
             _distances(x, nodes, kinds, d)
         else:
             nodes, kinds, keys, d = self._pairs(x, np.zeros_like(x), self.ccd_reach, self.ccd_reach)
-            self.ccd_nodes, self.ccd_kinds, self.ccd_keys = nodes, kinds, keys
+            self.ccd_nodes, self.ccd_kinds, self.ccd_keys, self.ccd_d = nodes, kinds, keys, d
             self.x_anchor = x.copy()
         near = d < reach
         order = np.argsort(keys[near])
         self._set(nodes[near][order], kinds[near][order], keys[near][order])
+        self.d_start = d[near][order]
         self.x_start = x.copy()
         self.lagged = True
 
@@ -322,15 +358,17 @@ class EffectBarrierContact(MembraneEffect):
         R = 0.45 * self.ccd_reach
         if not self.lagged or _max_path(x, x, dx) >= R:
             nodes, kinds = self._pairs(x, dx, 1e-9, -1.0)[:2]
+            x_ref, d_ref = x, np.full(len(nodes), -1.0)
         else:
             if _max_path(self.x_anchor, x, dx) >= R:  # re-anchor the set at x
-                self.ccd_nodes, self.ccd_kinds, self.ccd_keys = self._pairs(
-                    x, np.zeros_like(x), self.ccd_reach, self.ccd_reach)[:3]
+                self.ccd_nodes, self.ccd_kinds, self.ccd_keys, self.ccd_d = self._pairs(
+                    x, np.zeros_like(x), self.ccd_reach, self.ccd_reach)
                 self.x_anchor = x.copy()
             nodes, kinds = self.ccd_nodes, self.ccd_kinds
+            x_ref, d_ref = self.x_anchor, self.ccd_d
         if not len(nodes):
             return 1.0
-        t = float(ccd_kernel(x, dx, nodes, kinds, self.s, 1.0))
+        t = float(ccd_kernel(x, dx, nodes, kinds, self.s, 1.0, x_ref, d_ref))
         self.n_ccd_limited += t < 1.0
         return t
 
@@ -339,12 +377,15 @@ class EffectBarrierContact(MembraneEffect):
             self.begin_step(ctx.x)
             self.lagged = False
         e, dmin = barrier_kernel(ctx.x, self.nodes, self.kinds, self.dhat, self.kappa, ctx.g,
-                                 self.w, self.nrm, self.k)
+                                 self.w, self.nrm, self.k, self.x_start, self.d_start)
         self.min_distance_m = min(self.min_distance_m, dmin)
         if not math.isfinite(e):
             ctx.g[0, 0] = math.nan  # a touching pair: this iterate is rejected
-        if len(self.nodes):
-            ctx.coupling.append((self.nodes, self.w, self.nrm, self.k))
+        # only pairs within dhat carry a tangent: the tracked ones beyond it (most of them) would
+        # fill the factor with explicit zeros (4x the base pattern's entries, 10x its factor time)
+        on = np.flatnonzero(self.k)
+        if len(on):
+            ctx.coupling.append((self.nodes[on], self.w[on], self.nrm[on], self.k[on]))
         if self.z_bed is not None:
             e += seabed_kernel(ctx.x, self.z_bed, self.k_bed, ctx.g, ctx.blocks, ctx.block_active)
         ctx.energy["contact"] = e
