@@ -6,7 +6,8 @@ per control-volume group. Residuals
     R_x = M a(x) + dW/dx - sum_g p_g dV_g/dx + (effects)        = 0
     R_g = V_g(x) - V_f(m_g(p_g), p_g)                            = 0
 
-with ``a = alpha^2 (x - x_hat)`` (BE: ``alpha = 1/dt``; BDF2: ``alpha = 3/(2 dt)``).
+with ``a = alpha^2 (x - x_hat)`` (BE: ``alpha = 1/dt``; BDF2: ``alpha = 3/(2 dt)`` at equal
+steps, its variable-step form after a cut or a growth).
 The Newton matrix is *bordered* (one row/column per group, pressure scaled by
 ``P_s``), symmetric and regular whenever the inertia is, however slack the film
 -- unlike Sherman-Morrison, which needs an invertible membrane block (DESIGN
@@ -16,7 +17,9 @@ rank-one pressure couplings never densify the membrane block.
 Fluid mass per group is a state, integrated with the same step (backward
 Euler): pumped in (inflow evaluated at the step's start pressure), lost by
 leakage (implicit in ``p``), summed exactly when a fold tie releases and two
-groups merge. Newton uses a backtracking line search on a scaled residual
+groups merge -- or, with tie flow ``orifice``, passed between the two chambers of a
+released tie through its opening (implicit in both pressures: the orifice couples
+them in the pressure block). Newton uses a backtracking line search on a scaled residual
 merit; a step that fails is cut (x 1/4) and retried, easy steps grow (x 1.5).
 """
 
