@@ -145,8 +145,9 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
             break
         new_held = list(topo.held)
         rel = False
+        routed = mesh.ties_routed(x, topo.held, spec.tie_release_angle_deg)
         for k, (ca, _cb) in enumerate(mesh.tie_chambers):
-            if new_held[k] and p[topo.chamber_group[ca]] >= setup.tie_release_Pa:
+            if new_held[k] and (p[topo.chamber_group[ca]] >= setup.tie_release_Pa or routed[k]):
                 new_held[k] = False
                 rel = True
                 tie_times.append(t)

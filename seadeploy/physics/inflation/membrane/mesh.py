@@ -76,6 +76,30 @@ class MembraneMesh:
         o = np.mean(x[self.node_sets[self.origin_set]], axis=0) if self.origin_set else np.zeros(3)
         return [(np.mean(x[i], axis=0) - o).tolist() for i in self.node_sets.values()]
 
+    def fold_angles_deg(self, x: np.ndarray) -> np.ndarray:
+        """Angle at each fold tie between the segment before it and the one after (deg; 0 in a
+        straight line, 180 folded back), the segments taken as the chords between consecutive
+        rigid sets along the tube (inlet end, the ties, far end)."""
+        names = ["inlet_end"] + [f"tie_{k + 1}" for k in range(len(self.ties))] + ["far_end"]
+        if not self.ties or any(n not in self.node_sets for n in names):
+            return np.zeros(len(self.ties))
+        c = np.array([np.mean(x[self.node_sets[n]], axis=0) for n in names])
+        d = np.diff(c, axis=0)
+        d /= np.maximum(np.linalg.norm(d, axis=1, keepdims=True), 1e-300)
+        return np.degrees(np.arccos(np.clip(np.sum(d[:-1] * d[1:], axis=1), -1.0, 1.0)))
+
+    def ties_routed(self, x: np.ndarray, held, angle_deg: float | None) -> np.ndarray:
+        """Per tie, whether the angle threshold releases it at ``x``: the tie before it has
+        released and the fold there lies within ``angle_deg`` of straight (all False without a
+        threshold; the first tie releases on pressure only)."""
+        out = np.zeros(len(self.ties), bool)
+        if angle_deg is None or len(self.ties) < 2:
+            return out
+        ang = self.fold_angles_deg(x)
+        for k in range(1, len(self.ties)):
+            out[k] = (not held[k - 1]) and ang[k - 1] <= angle_deg
+        return out
+
     @property
     def n_nodes(self) -> int:
         return self.rest_m.shape[0]

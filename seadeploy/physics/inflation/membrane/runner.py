@@ -274,10 +274,12 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
         new_held = list(st.held)
         # a group just merged carries the upstream pressure until the opened chamber has
         # taken fluid: no further release (nor deployment) is judged in that same step
+        routed = mesh.ties_routed(st.x, st.held, spec.tie_release_angle_deg)
         for k, (a, _b) in enumerate(mesh.tie_chambers):
             if new_held[k] and not cooldown:
                 ga = topo.chamber_group[a]
-                if st.pressure_Pa[ga] >= setup.tie_release_Pa:  # upstream gauge (TubeSpec)
+                # upstream gauge (TubeSpec), or the upstream fold opened (angle routing)
+                if st.pressure_Pa[ga] >= setup.tie_release_Pa or routed[k]:
                     over_since.setdefault(k, st.t_s - h)
                     # the clip yields to a sustained load, not to a transient spike
                     if st.t_s - over_since[k] >= spec.tie_release_hold_s - 1e-12:

@@ -85,6 +85,12 @@ class InflationMembraneSpec(FrozenSpec):
     tie_orifice_laminar_Pa: PositiveFloat = Field(
         1.0, description="pressure difference below which the orifice law turns linear "
                          "(regularisation at zero flow) (Pa)")
+    tie_release_angle_deg: float | None = Field(
+        None, gt=0.0, lt=180.0,
+        description="the seed's routing threshold (Ch. 5): a fold tie also releases once the tie "
+                    "before it has released and the two segments between them lie within this "
+                    "angle of a straight line (the upstream fold has opened, the flow is routed "
+                    "on); None: ties release on pressure only (deg)")
     tie_release_hold_s: NonNegativeFloat = Field(
         0.05, description="a fold tie releases once the upstream gauge pressure has stayed at or "
                           "above the tube's tie_release_pressure_Pa for this long (s)")
