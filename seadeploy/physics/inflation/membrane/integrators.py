@@ -140,6 +140,8 @@ class ImplicitIntegrator:
         self.topo = build_topology(self.model, held, bordered=True, tie_flow=self.tie_flow)
         pat = self.topo.pattern
         self.hv = np.zeros((len(self.topo.vol_tris), 9, 9))
+        self._orifice_ga = np.array([o[0] for o in self.topo.orifices], np.int64)
+        self._orifice_gb = np.array([o[1] for o in self.topo.orifices], np.int64)
         self.data = np.zeros(pat.nnz)
         self.rf = np.zeros(pat.n_free)
         self.origin = np.zeros((self.topo.n_groups, 3))
@@ -162,24 +164,22 @@ class ImplicitIntegrator:
         group_volumes(x, topo.vol_tris, topo.vol_group, o, v)
         return v
 
-    def orifice_conductances(self, x: np.ndarray, mass_kg: np.ndarray) -> np.ndarray:
-        """``C_d A sqrt(2 rho)`` of each released tie's opening at ``x``: ``A`` the norm of its
-        cap's vector area (the opening seen along the flow), ``rho`` the two chambers' mean
+    def orifice_conductances(self, x: np.ndarray, mass_kg: np.ndarray):
+        """``(C_d A sqrt(2 rho), rho)`` of each released tie's opening at ``x``: ``A`` the norm of
+        its cap's vector area (the opening seen along the flow), ``rho`` the two chambers' mean
         fluid density."""
         topo = self.topo
-        self._orifice_rho = np.zeros(len(topo.orifices))
         if not topo.orifices:
-            return np.zeros(0)
+            return np.zeros(0), np.zeros(0)
         vol = self.volumes(x)
-        out = np.zeros(len(topo.orifices))
-        for k, (ga, gb, rows) in enumerate(topo.orifices):
+        ga, gb = self._orifice_ga, self._orifice_gb
+        rho = (mass_kg[ga] + mass_kg[gb]) / np.maximum(vol[ga] + vol[gb], 1e-300)
+        area = np.zeros(len(topo.orifices))
+        for k, (_ga, _gb, rows) in enumerate(topo.orifices):
             t = topo.vol_tris[rows]
             a = x[t[:, 0]]
-            area = 0.5 * np.linalg.norm(np.cross(x[t[:, 1]] - a, x[t[:, 2]] - a).sum(axis=0))
-            rho = (mass_kg[ga] + mass_kg[gb]) / max(vol[ga] + vol[gb], 1e-300)
-            self._orifice_rho[k] = rho
-            out[k] = self.orifice_cd * area * math.sqrt(2.0 * max(rho, 0.0))
-        return out
+            area[k] = 0.5 * np.linalg.norm(np.cross(x[t[:, 1]] - a, x[t[:, 2]] - a).sum(axis=0))
+        return self.orifice_cd * area * np.sqrt(2.0 * np.maximum(rho, 0.0)), rho
 
     def orifice_flows(self, p: np.ndarray):
         """Net mass inflow of each group through the orifices at pressures ``p`` (kg/s), the
@@ -190,8 +190,7 @@ class ImplicitIntegrator:
         dnet = np.zeros(topo.n_groups)
         if not topo.orifices:
             return net, dnet, np.zeros(0), np.zeros(0)
-        ga = np.array([o[0] for o in topo.orifices])
-        gb = np.array([o[1] for o in topo.orifices])
+        ga, gb = self._orifice_ga, self._orifice_gb
         q, dq = orifice_flow(p[gb] - p[ga], self._orifice_c, self.orifice_dp0)  # b -> a
         np.add.at(net, ga, q)
         np.add.at(net, gb, -q)
@@ -387,7 +386,7 @@ class ImplicitIntegrator:
         if self.hydro is not None:
             self.hydro.bind(topo.vol_tris, topo.vol_group, self.origin, topo.n_groups)
         # the openings' areas and the fluid's density are taken at the step's start
-        self._orifice_c = self.orifice_conductances(st.x, st.mass_kg)
+        self._orifice_c, self._orifice_rho = self.orifice_conductances(st.x, st.mass_kg)
         self.effects.begin_step(st.x)
         self._step_token += 1
         # start Newton from a damped velocity extrapolation (a full one after a snap-through of
@@ -508,6 +507,6 @@ class ImplicitIntegrator:
         en["_leak_kg"] = float(np.sum(m - m_base))
         if topo.orifices:  # energy the jets dissipate: flow x pressure drop / density
             _net, _dnet, q, _dq = self.orifice_flows(p)
-            drop = np.array([p[gb] - p[ga] for ga, gb, _r in topo.orifices])
+            drop = p[self._orifice_gb] - p[self._orifice_ga]
             en["_orifice_J"] = dt * float(np.sum(q * drop / np.maximum(self._orifice_rho, 1e-300)))
         return True, new, en
