@@ -193,23 +193,28 @@ def _element(Fm, law, E, nu, delta, D, S, Sp, CC, Q, Ct, hess):
     m = 0.5 * (E11 + E22)
     r = math.sqrt(0.25 * (E11 - E22) ** 2 + E12 * E12)
     e1, e2 = m + r, m - r
-    th = 0.5 * math.atan2(2.0 * E12, E11 - E22)
-    cs, sn = math.cos(th), math.sin(th)
+    # principal direction at angle th: only cos^2, sin^2 and cos sin are needed, from the
+    # double angle (no trigonometric calls): cos 2th = (E11 - E22) / 2r, sin 2th = E12 / r
+    if r > 0.0:
+        c2t, s2t = 0.5 * (E11 - E22) / r, E12 / r
+    else:
+        c2t, s2t = 1.0, 0.0
+    cc, ss, csn = 0.5 * (1.0 + c2t), 0.5 * (1.0 - c2t), 0.5 * s2t
     if law == LAW_SVK_TF:
         W, W1, W2, W11, W12, W22 = _w_svk_tf(e1, e2, E, nu, delta)
     elif law == LAW_NH:
         W, W1, W2, W11, W12, W22 = _w_nh(e1, e2, E / 3.0, False)
     else:
         W, W1, W2, W11, W12, W22 = _w_nh(e1, e2, E / 3.0, True)
-    S[0, 0] = W1 * cs * cs + W2 * sn * sn
-    S[1, 1] = W1 * sn * sn + W2 * cs * cs
-    S[0, 1] = (W1 - W2) * cs * sn
+    S[0, 0] = W1 * cc + W2 * ss
+    S[1, 1] = W1 * ss + W2 * cc
+    S[0, 1] = (W1 - W2) * csn
     S[1, 0] = S[0, 1]
     if hess:
         p1, p2 = max(W1, 0.0), max(W2, 0.0)
-        Sp[0, 0] = p1 * cs * cs + p2 * sn * sn
-        Sp[1, 1] = p1 * sn * sn + p2 * cs * cs
-        Sp[0, 1] = (p1 - p2) * cs * sn
+        Sp[0, 0] = p1 * cc + p2 * ss
+        Sp[1, 1] = p1 * ss + p2 * cc
+        Sp[0, 1] = (p1 - p2) * csn
         Sp[1, 0] = Sp[0, 1]
         if e1 - e2 > 1e-9:
             rr = (W1 - W2) / (e1 - e2)
@@ -218,15 +223,15 @@ def _element(Fm, law, E, nu, delta, D, S, Sp, CC, Q, Ct, hess):
         rr = max(rr, 0.0)
         a, b, c = _clamp2(W11, W12, W22)
         # Q maps global ortho-Voigt (E11, E22, sqrt2 E12) to the principal frame
-        Q[0, 0] = cs * cs
-        Q[0, 1] = sn * sn
-        Q[0, 2] = _SQ2 * cs * sn
-        Q[1, 0] = sn * sn
-        Q[1, 1] = cs * cs
-        Q[1, 2] = -_SQ2 * cs * sn
-        Q[2, 0] = -_SQ2 * cs * sn
-        Q[2, 1] = _SQ2 * cs * sn
-        Q[2, 2] = cs * cs - sn * sn
+        Q[0, 0] = cc
+        Q[0, 1] = ss
+        Q[0, 2] = _SQ2 * csn
+        Q[1, 0] = ss
+        Q[1, 1] = cc
+        Q[1, 2] = -_SQ2 * csn
+        Q[2, 0] = -_SQ2 * csn
+        Q[2, 1] = _SQ2 * csn
+        Q[2, 2] = c2t
         Ct[:] = 0.0
         Ct[0, 0] = a
         Ct[0, 1] = b
@@ -262,6 +267,7 @@ def membrane_eval(x, tris, Dminv, area, thick, law, E, nu, delta, D, mode,
     G = np.empty((3, 9))
     Q = np.empty((3, 3))
     Ct = np.empty((3, 3))
+    CG = np.empty((3, 9))
     for e in range(m):
         i0, i1, i2 = tris[e, 0], tris[e, 1], tris[e, 2]
         Dm = Dminv[e]
@@ -296,22 +302,24 @@ def membrane_eval(x, tris, Dminv, area, thick, law, E, nu, delta, D, mode,
                 G[0, col] = Fm[i, 0] * B[a, 0]
                 G[1, col] = Fm[i, 1] * B[a, 1]
                 G[2, col] = (Fm[i, 0] * B[a, 1] + Fm[i, 1] * B[a, 0]) / _SQ2
+        # material part G^T CC G through CG = CC G (3 x 9), skipping G's structural zeros
+        for k in range(3):
+            for q in range(9):
+                CG[k, q] = CC[k, 0] * G[0, q] + CC[k, 1] * G[1, q] + CC[k, 2] * G[2, q]
         H = hv[e]
         for a in range(3):
-            for b in range(3):
-                geo = 0.0
-                for c in range(2):
-                    for d in range(2):
-                        geo += B[a, c] * Sp[c, d] * B[b, d]
+            for b in range(a, 3):
+                geo = vol * (B[a, 0] * (Sp[0, 0] * B[b, 0] + Sp[0, 1] * B[b, 1])
+                             + B[a, 1] * (Sp[1, 0] * B[b, 0] + Sp[1, 1] * B[b, 1]))
                 for i in range(3):
+                    r = a * 3 + i
                     for j in range(3):
-                        r = a * 3 + i
                         q = b * 3 + j
-                        acc = geo if i == j else 0.0
-                        for k in range(3):
-                            gk = G[k, r]
-                            if gk != 0.0:
-                                for l in range(3):
-                                    acc += gk * CC[k, l] * G[l, q]
-                        H[r, q] = vol * acc
+                        if q < r:
+                            continue
+                        acc = vol * (G[0, r] * CG[0, q] + G[1, r] * CG[1, q] + G[2, r] * CG[2, q])
+                        if i == j:
+                            acc += geo
+                        H[r, q] = acc
+                        H[q, r] = acc
     return total
