@@ -138,34 +138,49 @@ def _select(raw, n_raw, kind, x, tris, edges, node_layer, tri_layer, edge_layer,
 
 
 @njit(cache=True)
-def _distance_bound(x, x_ref, d_ref, nodes):
-    """Lower bound of a pair's distance at x from its distance ``d_ref`` at ``x_ref``: every point
-    of a primitive moved at most as far as its farthest node, so the distance fell by at most
-    twice the pair's largest node displacement (negative ``d_ref``: no bound)."""
-    if d_ref < 0.0:
-        return -1.0
-    m2 = 0.0
-    for a in range(4):
-        na = nodes[a]
-        m2 = max(m2, (x[na, 0] - x_ref[na, 0]) ** 2 + (x[na, 1] - x_ref[na, 1]) ** 2
-                 + (x[na, 2] - x_ref[na, 2]) ** 2)
-    return d_ref - 2.0 * math.sqrt(m2)
+def node_moves(x, x_ref, out):
+    """Distance of every node from its reference position; returns the largest."""
+    mx = 0.0
+    for a in range(x.shape[0]):
+        r = math.sqrt((x[a, 0] - x_ref[a, 0]) ** 2 + (x[a, 1] - x_ref[a, 1]) ** 2
+                      + (x[a, 2] - x_ref[a, 2]) ** 2)
+        out[a] = r
+        mx = max(mx, r)
+    return mx
 
 
 @njit(cache=True)
-def barrier_kernel(x, nodes, kinds, dhat, kappa, g, w_out, n_out, k_out, x_ref, d_ref):
+def _distance_bound(move, d_ref, nodes):
+    """Lower bound of a pair's distance from its distance ``d_ref`` at a reference state, the
+    nodes having moved ``move`` from there: every point of a primitive moved at most as far as
+    its farthest node, so the distance fell by at most twice the pair's largest node move
+    (negative ``d_ref``: no bound)."""
+    if d_ref < 0.0:
+        return -1.0
+    return d_ref - 2.0 * max(move[nodes[0]], move[nodes[1]], move[nodes[2]], move[nodes[3]])
+
+
+@njit(cache=True)
+def barrier_kernel(x, nodes, kinds, dhat, kappa, g, w_out, n_out, k_out, move, move_max, d_ref):
     """Barrier of every pair: adds its gradient to ``g``, writes weights, unit separation and
     the Gauss-Newton stiffness ``b''`` (zero beyond dhat). Returns (energy, smallest distance
-    evaluated); the energy is infinite if a pair touches. A pair that was ``d_ref`` apart at
-    ``x_ref`` and cannot have come within dhat since (:func:`_distance_bound`) carries nothing
-    and is not evaluated (``k_out`` 0)."""
+    evaluated); the energy is infinite if a pair touches. A pair that was ``d_ref`` apart at a
+    reference state and cannot have come within dhat since (:func:`_distance_bound`, nodes
+    moved ``move``, at most ``move_max``) carries nothing and is not evaluated (``k_out`` 0).
+    The pairs come in ascending ``d_ref``: past the first that no move can bring within dhat,
+    none can."""
     energy = 0.0
     dmin = math.inf
     w = np.empty(4)
     nrm = np.empty(3)
     X = np.empty((4, 3))
-    for q in range(nodes.shape[0]):
-        if _distance_bound(x, x_ref, d_ref[q], nodes[q]) >= dhat:
+    n = nodes.shape[0]
+    for q in range(n):
+        if d_ref[q] - 2.0 * move_max >= dhat:
+            for r in range(q, n):
+                k_out[r] = 0.0
+            break
+        if _distance_bound(move, d_ref[q], nodes[q]) >= dhat:
             k_out[q] = 0.0
             continue
         d = pair_geometry(x, nodes[q], kinds[q], w, nrm, X)
@@ -187,26 +202,29 @@ def barrier_kernel(x, nodes, kinds, dhat, kappa, g, w_out, n_out, k_out, x_ref, 
 
 
 @njit(cache=True)
-def ccd_kernel(x, dx, nodes, kinds, s, t_max, x_ref, d_ref):
+def ccd_kernel(x, dx, nodes, kinds, s, t_max, move, move_max, d_ref, step, step_max):
     """Smallest conservative time of impact of the pairs over the motion x -> x + t dx.
 
-    A pair that was ``d_ref`` apart at ``x_ref`` (negative: unknown) and cannot close by
-    (1 - s) of its distance bound at x (:func:`_distance_bound`) within the motion (4 x its
-    nodes' largest displacement bounds ACCD's relative motion) is skipped without a distance
-    evaluation."""
+    A pair that was ``d_ref`` apart at a reference state (negative: unknown; nodes moved
+    ``move`` from there, at most ``move_max``) and cannot close by (1 - s) of its distance bound
+    at x (:func:`_distance_bound`) within the motion (4 x its nodes' largest step ``step``, at
+    most ``step_max``, bounds ACCD's relative motion) is skipped without a distance evaluation.
+    The pairs come in ascending ``d_ref``: past the first that the largest moves cannot bring
+    together, none can."""
     t = t_max
     X = np.empty((4, 3))
     D = np.empty((4, 3))
     Xt = np.empty((4, 3))
     w = np.empty(4)
+    reach = 4.0 * step_max * t_max
     for q in range(nodes.shape[0]):
-        d_lo = _distance_bound(x, x_ref, d_ref[q], nodes[q])
+        if d_ref[q] >= 0.0 and (1.0 - s) * (d_ref[q] - 2.0 * move_max) >= reach:
+            break
+        d_lo = _distance_bound(move, d_ref[q], nodes[q])
         if d_lo > 0.0:
-            m2 = 0.0
-            for a in range(4):
-                na = nodes[q, a]
-                m2 = max(m2, dx[na, 0] ** 2 + dx[na, 1] ** 2 + dx[na, 2] ** 2)
-            if (1.0 - s) * d_lo >= 4.0 * math.sqrt(m2) * t_max:
+            nq = nodes[q]
+            m = max(step[nq[0]], step[nq[1]], step[nq[2]], step[nq[3]])
+            if (1.0 - s) * d_lo >= 4.0 * m * t_max:
                 continue
         for a in range(4):
             for i in range(3):
@@ -275,6 +293,8 @@ class EffectBarrierContact(MembraneEffect):
         self.n_ccd_limited = 0
         self._raw = np.zeros((4096, 2), np.int64)
         self.d_start = np.zeros(0)
+        self._keys_sorted = np.zeros(0, np.int64)
+        self._move, self._step, self._zero = np.zeros(n), np.zeros(n), np.zeros((n, 3))
         self._set(np.zeros((0, 4), np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64))
 
     def _set(self, nodes, kinds, keys):
@@ -314,6 +334,13 @@ class EffectBarrierContact(MembraneEffect):
                 return out_nodes[:cnt], out_kind[:cnt], out_key[:cnt], out_d[:cnt]
             cap = 2 * cnt
 
+    def _anchor(self, x, nodes, kinds, keys, d):
+        """The CCD set: pairs within ``ccd_reach`` of x, in ascending distance."""
+        order = np.argsort(d, kind="stable")
+        self.ccd_nodes, self.ccd_kinds, self.ccd_keys, self.ccd_d = (
+            nodes[order], kinds[order], keys[order], d[order])
+        self.x_anchor = x.copy()
+
     def begin_step(self, x: np.ndarray) -> None:
         """Track the pairs within ``dhat + margin``. The CCD set holds every pair within
         ``ccd_reach`` of its anchor; while no node is farther than half the difference from the
@@ -325,12 +352,13 @@ class EffectBarrierContact(MembraneEffect):
             _distances(x, nodes, kinds, d)
         else:
             nodes, kinds, keys, d = self._pairs(x, np.zeros_like(x), self.ccd_reach, self.ccd_reach)
-            self.ccd_nodes, self.ccd_kinds, self.ccd_keys, self.ccd_d = nodes, kinds, keys, d
-            self.x_anchor = x.copy()
+            self._anchor(x, nodes, kinds, keys, d)
         near = d < reach
-        order = np.argsort(keys[near])
+        # in ascending distance (the kernels stop at the first pair no move can bring close)
+        order = np.argsort(d[near], kind="stable")
         self._set(nodes[near][order], kinds[near][order], keys[near][order])
         self.d_start = d[near][order]
+        self._keys_sorted = np.sort(self.keys)
         self.x_start = x.copy()
         self.lagged = True
 
@@ -342,10 +370,11 @@ class EffectBarrierContact(MembraneEffect):
         keys = self._pairs(x, np.zeros_like(x), self.dhat, self.dhat)[2]
         if not len(keys):
             return True
-        if not len(self.keys):
+        ks = self._keys_sorted
+        if not len(ks):
             return False
-        pos = np.minimum(np.searchsorted(self.keys, keys), len(self.keys) - 1)
-        return bool(np.all(self.keys[pos] == keys))
+        pos = np.minimum(np.searchsorted(ks, keys), len(ks) - 1)
+        return bool(np.all(ks[pos] == keys))
 
     def max_step(self, x: np.ndarray, dx: np.ndarray) -> float:
         """Largest fraction (<= 1) of the motion ``dx`` that no pair can cross (ACCD).
@@ -361,14 +390,16 @@ class EffectBarrierContact(MembraneEffect):
             x_ref, d_ref = x, np.full(len(nodes), -1.0)
         else:
             if _max_path(self.x_anchor, x, dx) >= R:  # re-anchor the set at x
-                self.ccd_nodes, self.ccd_kinds, self.ccd_keys, self.ccd_d = self._pairs(
-                    x, np.zeros_like(x), self.ccd_reach, self.ccd_reach)
-                self.x_anchor = x.copy()
+                self._anchor(x, *self._pairs(x, np.zeros_like(x), self.ccd_reach, self.ccd_reach))
             nodes, kinds = self.ccd_nodes, self.ccd_kinds
             x_ref, d_ref = self.x_anchor, self.ccd_d
         if not len(nodes):
             return 1.0
-        t = float(ccd_kernel(x, dx, nodes, kinds, self.s, 1.0, x_ref, d_ref))
+        move, step = self._move, self._step
+        move_max = node_moves(x, x_ref, move)
+        step_max = node_moves(dx, self._zero, step)
+        t = float(ccd_kernel(x, dx, nodes, kinds, self.s, 1.0, move, move_max, d_ref, step,
+                             step_max))
         self.n_ccd_limited += t < 1.0
         return t
 
@@ -376,8 +407,9 @@ class EffectBarrierContact(MembraneEffect):
         if not self.lagged:  # explicit use: detect at every evaluation
             self.begin_step(ctx.x)
             self.lagged = False
+        move_max = node_moves(ctx.x, self.x_start, self._move)
         e, dmin = barrier_kernel(ctx.x, self.nodes, self.kinds, self.dhat, self.kappa, ctx.g,
-                                 self.w, self.nrm, self.k, self.x_start, self.d_start)
+                                 self.w, self.nrm, self.k, self._move, move_max, self.d_start)
         self.min_distance_m = min(self.min_distance_m, dmin)
         if not math.isfinite(e):
             ctx.g[0, 0] = math.nan  # a touching pair: this iterate is rejected
