@@ -106,6 +106,39 @@ def test_two_chambers_fill_through_the_opened_tie():
     assert diss[0.1] > diss[0.61]
 
 
+@pytest.mark.parametrize("tie_flow", ["orifice", "merge"])
+def test_fluid_energy_balance_closes_with_the_jet_and_the_leak(tie_flow):
+    """Energy conservation on the fluid's side of a water fill through a released tie: the pump's
+    work (gauge pressure x pumped volume) equals the work the chambers do on the membrane
+    (sum p dV of the membrane's own volumes) plus what the jet through the opening dissipates
+    (orifice law: flow x pressure drop / rho), what the leak carries away and the fluid's
+    compression energy -- each term from its own quantities -- to 1e-5 of the pump's work. The
+    jet (a narrow opening, C_d 0.02) and the leak (1e-11 m^3/(s Pa)) each hold far more than
+    that, so the balance sees them."""
+    from seadeploy.effects import Effect as E
+
+    from .test_dynamics import UNDERWATER
+
+    mesh = _mesh(segments=(0.02, 0.02), fold=False)
+    spec = InflationMembraneSpec(element_size_m=ES, stop_when_deployed=False, tie_flow=tie_flow,
+                                 tie_orifice_discharge_coefficient=0.02, tie_release_hold_s=0.0,
+                                 leakage_coefficient_m3psPa=1e-11)
+    r = _run(mesh, t_end_s=1.2, spec=spec, effects=UNDERWATER | {E.LEAKAGE})
+    assert r.failure is None and len(r.tie_release_times_s) == 1
+    d = r.diagnostics
+    pump = d["pump_work_J"]
+    out = (d["pressure_work_J"] + d["orifice_dissipation_J"] + d["leak_work_J"]
+           + d["merge_dissipation_J"] + d["fluid_stored_energy_J"])
+    assert pump > 0.0
+    assert abs(pump - out) < 1e-5 * pump
+    assert r.fluid_energy_balance_rel_error < 1e-5
+    assert d["leak_work_J"] > 1e-2 * pump
+    if tie_flow == "orifice":
+        assert d["orifice_dissipation_J"] > 1e-3 * pump
+    else:
+        assert d["orifice_dissipation_J"] == 0.0
+
+
 def test_merge_keeps_one_group():
     """``tie_flow: merge`` (the default, and the explicit tier's way) joins the two chambers into
     one control volume at the release."""
@@ -127,3 +160,26 @@ def test_orifice_needs_tie_loops():
     bare = MembraneMesh(**{**mesh.__dict__, "tie_loops": ()})
     with pytest.raises(ValueError, match="tie loops"):
         build_topology(build_model(bare, FilmSpec()), (False,), bordered=True, tie_flow="orifice")
+
+
+@pytest.mark.parametrize("law", ["linear", "incompressible", "ideal_gas_isothermal",
+                                 "ideal_gas_adiabatic"])
+def test_stored_and_delivery_energy_of_each_fluid_law(law):
+    """A fluid's stored energy is the work ``int p (-dV)`` of compressing a fixed mass from the
+    ambient state (quadrature of the law's own volume, 4000 panels); the delivery work adds
+    ``p V``, and its derivative in p per mass is ``p`` times the volume's derivative in m
+    (``d/dp [p v + e] = v``: pushing in at a higher pressure costs the volume that enters)."""
+    from seadeploy.physics.inflation.membrane.fluid import FluidLaw
+
+    fl = FluidLaw(law, rho_kgpm3=1025.0 if law in ("linear", "incompressible") else 1.2,
+                  bulk_modulus_Pa=2.2e6, ambient_abs_Pa=101_325.0)
+    m = 1e-3
+    for p in (5e3, 4e4):
+        ps = np.linspace(0.0, p, 4001)
+        v = fl.volume(np.full_like(ps, m), ps)[0]
+        quad = float(np.sum(0.5 * (ps[1:] + ps[:-1]) * -(v[1:] - v[:-1])))
+        e = float(fl.stored_energy_J(m, p))
+        assert abs(e - quad) <= 1e-6 * max(abs(quad), 1e-300) + 1e-18
+        h = 1e-3 * p
+        dw = float(fl.delivery_work_J(m, p + h) - fl.delivery_work_J(m, p - h)) / (2 * h)
+        assert abs(dw - float(fl.volume(m, p)[0])) < 1e-6 * float(fl.volume(m, p)[0])

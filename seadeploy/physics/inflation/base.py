@@ -105,6 +105,9 @@ class InflationResult:
     step_cuts: int | None = None
     mass_balance_rel_error: float | None = None
     energy_balance_rel_error: float | None = None
+    # the fluid's side: pump work against the chambers' work on the membrane, the jets through
+    # released ties, the leak, merges and the fluid's compression energy
+    fluid_energy_balance_rel_error: float | None = None
     peak_pressure_Pa: float | None = None
     sensor_positions_m: list[list[float]] = field(default_factory=list)
     effect_cost_s: dict[str, float] = field(default_factory=dict)

@@ -83,6 +83,34 @@ class FluidLaw:
         f = (pa / pabs) ** (1.0 / self.gamma)
         return v0 * f, -v0 * f / (self.gamma * pabs), f / self.rho_kgpm3
 
+    def stored_energy_J(self, m_kg: np.ndarray, p_Pa: np.ndarray) -> np.ndarray:
+        """Work done on mass ``m`` by the gauge pressure in compressing it from the ambient state
+        to gauge pressure ``p``, ``int p (-dV)`` at fixed mass (J): linear
+        ``v0 K (1 - e^-x (1 + x))``, ``x = p / K``; incompressible 0; isothermal gas
+        ``p_a v0 (ln r - 1 + 1 / r)``, ``r = p_abs / p_a``; adiabatic gas
+        ``p_a v0 (r^((g-1)/g) - 1) / (g - 1) - p_a (v0 - V)`` (``v0`` the volume at ambient)."""
+        m = np.asarray(m_kg, float)
+        p = np.asarray(p_Pa, float)
+        v0 = m / self.rho_kgpm3
+        if self.law == "linear":
+            x = p / self.bulk_modulus_Pa
+            return v0 * self.bulk_modulus_Pa * (-np.expm1(-x) - x * np.exp(-x))
+        if self.law == "incompressible":
+            return np.zeros_like(v0)
+        pa = self.ambient_abs_Pa
+        r = np.maximum(pa + p, 1e-3 * pa) / pa
+        if self.law == "ideal_gas_isothermal":
+            return pa * v0 * (np.log(r) - 1.0 + 1.0 / r)
+        g = self.gamma
+        return pa * v0 * (r ** ((g - 1.0) / g) - 1.0) / (g - 1.0) - pa * v0 * (1.0 - r ** (-1.0 / g))
+
+    def delivery_work_J(self, m_kg, p_Pa) -> np.ndarray:
+        """Gauge work that brings mass ``m`` from the ambient state into a chamber at gauge
+        pressure ``p``: compressing it there (:meth:`stored_energy_J`) and pushing it in
+        (``p V_f``) (J). What a pump delivers with the mass it pumps, what a leak or a jet
+        carries away with the mass it passes."""
+        return p_Pa * self.volume(m_kg, p_Pa)[0] + self.stored_energy_J(m_kg, p_Pa)
+
     def pressure(self, m_kg: float, V_m3: float) -> float:
         """Gauge pressure of mass ``m`` in volume ``V`` (inverse of :meth:`volume`)."""
         v0 = m_kg / self.rho_kgpm3

@@ -505,8 +505,18 @@ class ImplicitIntegrator:
         # burst is judged on the film's bulk (90th percentile), not on one distorted element
         en["_burst_stress"] = float(np.percentile(self.s1, 90.0)) if self.s1.size else 0.0
         en["_leak_kg"] = float(np.sum(m - m_base))
+        # work the leaked fluid carries out (gauge pressure x leaked volume); orifice flows net
+        # out of the sum of m - m_base, so only the leak's own share is taken
+        leak_kg = m_pred + dm_dp * p - m_base
+        # leaked at the step's mean pressure (trapezoidal, as the pump's and the membrane's work)
+        p_m = 0.5 * (p + st.pressure_Pa)
+        en["_leak_J"] = -float(np.sum(self.fluid.delivery_work_J(leak_kg, p_m)))
         if topo.orifices:  # energy the jets dissipate: flow x pressure drop / density
             _net, _dnet, q, _dq = self.orifice_flows(p)
-            drop = p[self._orifice_gb] - p[self._orifice_ga]
-            en["_orifice_J"] = dt * float(np.sum(q * drop / np.maximum(self._orifice_rho, 1e-300)))
+            # the gauge work the passing mass loses between the two chambers, at the step's mean
+            # pressures (trapezoidal, as the pump's and the membrane's work): (p_b - p_a) / rho
+            # for a liquid
+            h_a = self.fluid.delivery_work_J(1.0, p_m[self._orifice_ga])
+            h_b = self.fluid.delivery_work_J(1.0, p_m[self._orifice_gb])
+            en["_orifice_J"] = dt * float(np.sum(q * (h_b - h_a)))
         return True, new, en

@@ -202,6 +202,10 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
     ke = 0.0
     jump_ke = 0.0
     orifice_J = 0.0
+    pump_J = 0.0
+    leak_J = 0.0
+    merge_J = 0.0  # stored fluid energy lost when a released tie joins two chambers at once
+    stored0 = float(np.sum(fl.stored_energy_J(st.mass_kg, st.pressure_Pa)))
     pot0 = None
     pot = 0.0
     peak_p = float(np.max(p_g)) if p_g.size else 0.0
@@ -249,6 +253,12 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
         work_p += float(np.sum(0.5 * (st.pressure_Pa + new.pressure_Pa) * (vol_new - vol_prev)))
         diss += h * en.get("_power", 0.0)
         orifice_J += en.get("_orifice_J", 0.0)
+        # the fluid's side: the pump delivers at the inlet chamber's pressure (trapezoidal over
+        # the step, as the membrane's pressure work), the leak carries fluid away at its chamber's
+        # (the gauge work of bringing the pumped mass in: a gas is compressed first)
+        p_in = 0.5 * float(st.pressure_Pa[inlet_g] + new.pressure_Pa[inlet_g])
+        pump_J += float(fl.delivery_work_J(m_in[inlet_g], p_in))
+        leak_J += en.get("_leak_J", 0.0)
         pot = sum(v for k, v in en.items() if not k.startswith("_"))
         if pot0 is None:
             pot0 = pot
@@ -305,6 +315,8 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
             vol_prev = integ.volumes(st.x)
             p_g = np.array([fl.pressure(mass_g[k], v) for k, v in enumerate(vol_prev)])
             integ.vented = mass_g <= 0.0
+            merge_J += float(np.sum(fl.stored_energy_J(old_mass, st.pressure_Pa))
+                             - np.sum(fl.stored_energy_J(mass_g, p_g)))
             st = MembraneState(st.t_s, st.x, st.v, mass_g, p_g, tuple(new_held), st.x_prev, st.v_prev,
                                st.dt_prev)
         cooldown = released
@@ -340,6 +352,10 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
     lhs = work_p
     rhs = (e_strain - e_strain0) + ke + diss + (pot - (pot0 or 0.0))
     energy_err = abs(lhs - rhs) / max(abs(lhs), abs(rhs), 1e-300)
+    # the fluid's side: pump work = work on the membrane + jets + leak + merges + compression
+    stored = float(np.sum(fl.stored_energy_J(st.mass_kg, st.pressure_Pa))) - stored0
+    fluid_out = work_p + orifice_J + leak_J + merge_J + stored
+    fluid_err = abs(pump_J - fluid_out) / max(abs(pump_J), abs(fluid_out), 1e-300)
     disp = np.linalg.norm(st.x - mesh.x0_m, axis=1)
     sensors = mesh.set_positions(st.x)
     hp = np.asarray(hist_p)
@@ -351,6 +367,7 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
         simulated_s=st.t_s, wall_s=time.perf_counter() - wall0,
         max_deflection_m=float(np.max(disp)), newton_iterations=integ.stats.newton_iterations,
         step_cuts=cuts, mass_balance_rel_error=mass_err, energy_balance_rel_error=energy_err,
+        fluid_energy_balance_rel_error=fluid_err,
         peak_pressure_Pa=peak_p, sensor_positions_m=sensors,
         history=ChamberHistory(np.asarray(hist_t), hp, np.asarray(hist_v)),
         effect_cost_s=dict(eff.cost_s), penetrated_faces=penetrated_faces(st.x, mesh.triangles),
@@ -364,7 +381,9 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
                           "pressure_work_J": work_p, "strain_energy_J": e_strain - e_strain0,
                           "kinetic_energy_J": ke, "dissipated_J": diss,
                           "potential_J": pot - (pot0 or 0.0), "velocity_jump_J": jump_ke,
-                          "orifice_dissipation_J": orifice_J,
+                          "orifice_dissipation_J": orifice_J, "pump_work_J": pump_J,
+                          "leak_work_J": leak_J, "merge_dissipation_J": merge_J,
+                          "fluid_stored_energy_J": stored,
                           "n_elements": len(mesh.triangles),
                           "final_x_m": st.x}
     for e in eff:
