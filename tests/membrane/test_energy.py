@@ -20,7 +20,7 @@ def _eval(x, law, mode, D=None, delta=1e-6):
     Dminv, area = _setup()
     D = en.svk_voigt_matrix(E_PA, E_PA, NU) if D is None else D
     g = np.zeros_like(x)
-    hv = np.zeros((1, 9, 9))
+    hv = np.full((1, 9, 9), np.nan)  # every entry is written (callers do not zero it)
     s1 = np.zeros(1)
     W = en.membrane_eval(x, TRIS, Dminv, area, np.array([H_M]), law, E_PA, NU, delta, D, mode, g,
                          hv, s1)
