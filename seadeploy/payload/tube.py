@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from typing import Literal
 
-from pydantic import Field, PositiveFloat, model_validator
+from pydantic import Field, NonNegativeFloat, PositiveFloat, model_validator
 
 from seadeploy.specs import FrozenSpec
 
@@ -55,6 +55,16 @@ class TubeSpec(FrozenSpec):
     working_pressure_Pa: PositiveFloat = Field(
         150.0e3, description="working gauge pressure of the deployed tube (Pa); seed Ch. 3")
     fluid: Literal["water", "air"] = Field("water", description="inflation fluid")
+    connector_mass_kg: NonNegativeFloat = Field(
+        0.0, description="mass of each fold-tie connector with what is attached to it (hydrophone, "
+                         "cable), carried by its tie line in the membrane tier; the seed gives no "
+                         "value (kg)")
+    connector_volume_m3: NonNegativeFloat = Field(
+        0.0, description="water each connector displaces (buoyancy) (m^3)")
+    end_mass_kg: NonNegativeFloat = Field(
+        0.0, description="mass of the far sealing end, carried by its rim in the membrane tier (kg)")
+    end_volume_m3: NonNegativeFloat = Field(
+        0.0, description="water the far sealing end displaces (buoyancy) (m^3)")
 
     @model_validator(mode="after")
     def _segments(self):

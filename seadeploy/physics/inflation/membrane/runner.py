@@ -61,6 +61,23 @@ class RunSetup:
     added_mass_length_m: float = 5.0e-3
     initial_fluid_mass_kg: tuple | None = None
     seabed_depth_below_m: float = 0.0
+    # rigid parts carried by node sets: (set name, mass kg, displaced volume m^3), each spread
+    # evenly over its set's nodes (inertia, weight and buoyancy; connectors, hydrophones, ends)
+    parts: tuple = ()
+
+
+def part_arrays(mesh, parts) -> tuple[np.ndarray, np.ndarray]:
+    """Per-node mass (kg) and displaced volume (m^3) of the rigid parts on the mesh's node sets."""
+    m = np.zeros(mesh.n_nodes)
+    v = np.zeros(mesh.n_nodes)
+    for name, mass_kg, vol_m3 in parts:
+        if name not in mesh.node_sets:
+            raise ValueError(f"a part sits on node set '{name}', which the mesh does not have "
+                             f"(it has: {', '.join(mesh.node_sets) or 'none'})")
+        nodes = mesh.node_sets[name]
+        np.add.at(m, nodes, mass_kg / len(nodes))
+        np.add.at(v, nodes, vol_m3 / len(nodes))
+    return m, v
 
 
 def make_fluid(fluid: str, spec: InflationMembraneSpec, cond: InflationConditions) -> FluidLaw:
@@ -89,10 +106,11 @@ def build_effects(names: frozenset, model, cond: InflationConditions, spec: Infl
         out.append(EffectCurrent(cond.current_mps))
     if Effect.DRAG in names:
         out.append(EffectDrag(model.node_area_m2, rho_w, spec.drag_coefficient))
+    part_m, part_v = part_arrays(mesh, setup.parts)
     if Effect.GRAVITY in names:
-        out.append(EffectGravity(model.film_mass_kg, g0))
+        out.append(EffectGravity(model.film_mass_kg + part_m, g0))
     if Effect.BUOYANCY in names:
-        out.append(EffectBuoyancy(model.film_volume_m3, rho_w, g0))
+        out.append(EffectBuoyancy(model.film_volume_m3 + part_v, rho_w, g0))
     if Effect.ADDED_MASS in names:
         out.append(EffectAddedMass(model.node_area_m2, rho_w, setup.added_mass_length_m,
                                    spec.added_mass_coefficient))
@@ -150,7 +168,7 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
                                  smoothing_strain=spec.tension_field_smoothing)
     fl = make_fluid(fluid, spec, cond)
     eff = build_effects(effects, model, cond, spec, fl, setup)
-    node_mass = model.film_mass_kg.copy()
+    node_mass = model.film_mass_kg + part_arrays(mesh, setup.parts)[0]
     eff.setup_mass(node_mass)
     if spec.integrator == "explicit":
         from seadeploy.physics.inflation.membrane.explicit import run_explicit

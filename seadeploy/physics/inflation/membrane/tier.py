@@ -48,6 +48,18 @@ def straight_tube_volume_m3(tube, spec: InflationMembraneSpec, pressure_Pa: floa
     return _STRAIGHT[key]
 
 
+def tube_parts(tube, mesh) -> tuple:
+    """The tube's rigid parts on the mesh's node sets: a connector on every fold-tie line, the
+    far sealing end on its rim (the inlet end is held: its mass does not move)."""
+    parts = []
+    if tube.connector_mass_kg or tube.connector_volume_m3:
+        parts += [(name, tube.connector_mass_kg, tube.connector_volume_m3)
+                  for name in mesh.node_sets if name.startswith("tie_")]
+    if (tube.end_mass_kg or tube.end_volume_m3) and "far_end" in mesh.node_sets:
+        parts.append(("far_end", tube.end_mass_kg, tube.end_volume_m3))
+    return tuple(parts)
+
+
 class InflationMembrane:
     """Membrane / control-volume inflation tier (implements ``InflationTier``)."""
 
@@ -75,7 +87,7 @@ class InflationMembrane:
         setup = RunSetup(tie_release_Pa=tube.tie_release_pressure_Pa,
                          deploy_pressure_Pa=self.spec.deploy_pressure_Pa, deploy_volume_m3=v_deploy,
                          added_mass_length_m=self.spec.added_mass_length_m or 0.5 * tube.radius_m,
-                         seabed_depth_below_m=tube.radius_m)
+                         seabed_depth_below_m=tube.radius_m, parts=tube_parts(tube, mesh))
         return run_inflation(mesh, tube.film, conditions, inflow, effects=frozenset(effects),
                              spec=self.spec, t_end_s=t_end_s, fluid=tube.fluid, setup=setup,
                              recorder=recorder, entity=entity)
