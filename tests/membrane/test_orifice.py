@@ -183,3 +183,38 @@ def test_stored_and_delivery_energy_of_each_fluid_law(law):
         h = 1e-3 * p
         dw = float(fl.delivery_work_J(m, p + h) - fl.delivery_work_J(m, p - h)) / (2 * h)
         assert abs(dw - float(fl.volume(m, p)[0])) < 1e-6 * float(fl.volume(m, p)[0])
+
+
+def test_a_step_through_an_opened_tie_is_a_function_of_its_state_alone():
+    """Two chambers at 300 and 100 Pa behind a released tie (tie flow ``orifice``: each side's
+    volume closed by a cap whose pressure Hessian has its own element rows): the same step taken
+    twice from the same state gives bit for bit the same end state -- nothing assembled in one
+    step leaks into the next (the caps' Hessian rows are cleared per assembly)."""
+    from seadeploy.physics.inflation.membrane.effects.base import EffectSet
+    from seadeploy.physics.inflation.membrane.fluid import FluidLaw
+    from seadeploy.physics.inflation.membrane.integrators import (
+        ImplicitIntegrator,
+        MembraneState,
+        StepControl,
+    )
+
+    mesh = _mesh(segments=(0.02, 0.02), fold=False, lens_m=2e-3)
+    model = build_model(mesh, FilmSpec())
+    fluid = FluidLaw("linear", 1025.0, bulk_modulus_Pa=2.2e9)
+    integ = ImplicitIntegrator(model, EffectSet([]), fluid, StepControl(scheme="bdf2"),
+                               node_mass_kg=model.film_mass_kg + 1e-4, tie_flow="orifice")
+    integ.set_topology((False,))
+    assert len(integ.topo.orifices) == 1
+    integ.vented = np.zeros(2, bool)
+    x0 = mesh.x0_m.copy()
+    p = np.array([300.0, 100.0])
+    mass = fluid.rho_kgpm3 * integ.volumes(x0) * np.exp(p / fluid.bulk_modulus_Pa)
+    st = MembraneState(0.0, x0, np.zeros_like(x0), mass, p, (False,), x0.copy(), np.zeros_like(x0),
+                       1e-3)
+    runs = []
+    for _ in range(2):
+        ok, new, _ = integ.step(st, 1e-5, np.zeros(2), lambda q, out, dout: None, "bdf2")
+        assert ok, integ.stats.message
+        runs.append(new)
+    assert np.array_equal(runs[0].x, runs[1].x)
+    assert np.array_equal(runs[0].pressure_Pa, runs[1].pressure_Pa)

@@ -211,7 +211,10 @@ class ImplicitIntegrator:
         tris, vgrp = topo.vol_tris, topo.vol_group
         g = self.gnode
         g[:] = 0.0
-        # (the element Hessians need no zeroing: membrane_eval writes every entry of each)
+        # membrane_eval writes every entry of the film's element Hessians; the rows after them
+        # (the caps over released ties, tie flow ``orifice``) carry only the pressure's: zeroed
+        if want_matrix and len(self.hv) > len(mdl.triangles):
+            self.hv[len(mdl.triangles):] = 0.0
         membrane_eval(x, mdl.triangles, mdl.Dminv, mdl.area, mdl.thick, mdl.law, mdl.E_Pa, mdl.nu,
                       mdl.delta, mdl.D, 2 if want_matrix else 1, g, self.hv, self.s1)
         group_volume_grads(x, tris, vgrp, self.origin, -p, g)
