@@ -271,9 +271,8 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
         work_p += float(np.sum(0.5 * (st.pressure_Pa + new.pressure_Pa) * (vol_new - vol_prev)))
         diss += h * en.get("_power", 0.0)
         orifice_J += en.get("_orifice_J", 0.0)
-        # the fluid's side: the pump delivers at the inlet chamber's pressure (trapezoidal over
-        # the step, as the membrane's pressure work), the leak carries fluid away at its chamber's
-        # (the gauge work of bringing the pumped mass in: a gas is compressed first)
+        # the fluid's side: the pump brings its mass in at the inlet chamber's pressure (its
+        # gauge work, a gas compressed first; trapezoidal over the step like the membrane's)
         p_in = 0.5 * float(st.pressure_Pa[inlet_g] + new.pressure_Pa[inlet_g])
         pump_J += float(fl.delivery_work_J(m_in[inlet_g], p_in))
         leak_J += en.get("_leak_J", 0.0)
