@@ -302,7 +302,8 @@ def membrane_eval(x, tris, Dminv, area, thick, law, E, nu, delta, D, mode,
                 G[0, col] = Fm[i, 0] * B[a, 0]
                 G[1, col] = Fm[i, 1] * B[a, 1]
                 G[2, col] = (Fm[i, 0] * B[a, 1] + Fm[i, 1] * B[a, 0]) / _SQ2
-        # material part G^T CC G through CG = CC G (3 x 9), skipping G's structural zeros
+        # material part G^T CC G through CG = CC G (3 x 9); the 9 x 9 block is symmetric: the
+        # upper triangle is computed and mirrored
         for k in range(3):
             for q in range(9):
                 CG[k, q] = CC[k, 0] * G[0, q] + CC[k, 1] * G[1, q] + CC[k, 2] * G[2, q]

@@ -507,17 +507,16 @@ class ImplicitIntegrator:
         # burst is judged on the film's bulk (90th percentile), not on one distorted element
         en["_burst_stress"] = float(np.percentile(self.s1, 90.0)) if self.s1.size else 0.0
         en["_leak_kg"] = float(np.sum(m - m_base))
-        # work the leaked fluid carries out (gauge pressure x leaked volume); orifice flows net
-        # out of the sum of m - m_base, so only the leak's own share is taken
+        # the gauge work the leaked mass carries out (its own share of m - m_base, without the
+        # orifice flows), at the step's mean pressure (trapezoidal, as the pump's and the
+        # membrane's work)
         leak_kg = m_pred + dm_dp * p - m_base
-        # leaked at the step's mean pressure (trapezoidal, as the pump's and the membrane's work)
         p_m = 0.5 * (p + st.pressure_Pa)
         en["_leak_J"] = -float(np.sum(self.fluid.delivery_work_J(leak_kg, p_m)))
-        if topo.orifices:  # energy the jets dissipate: flow x pressure drop / density
+        if topo.orifices:
+            # energy the jets dissipate: the gauge work the passing mass loses between the two
+            # chambers ((p_b - p_a) / rho for a liquid), at the step's mean pressures
             _net, _dnet, q, _dq = self.orifice_flows(p)
-            # the gauge work the passing mass loses between the two chambers, at the step's mean
-            # pressures (trapezoidal, as the pump's and the membrane's work): (p_b - p_a) / rho
-            # for a liquid
             h_a = self.fluid.delivery_work_J(1.0, p_m[self._orifice_ga])
             h_b = self.fluid.delivery_work_J(1.0, p_m[self._orifice_gb])
             en["_orifice_J"] = dt * float(np.sum(q * (h_b - h_a)))

@@ -248,11 +248,10 @@ def _distances(x, nodes, kinds, out):
 def _within(x, nodes, kinds, reach, move, move_max, d_ref, out):
     """Flags the pairs closer than ``reach`` at x (``d_ref`` ascending distances at a reference
     state from which the nodes moved ``move``, at most ``move_max``: a pair whose bound keeps it
-    at ``reach`` or more is not evaluated). Returns the count."""
+    at ``reach`` or more is not evaluated)."""
     w = np.empty(4)
     nrm = np.empty(3)
     X = np.empty((4, 3))
-    cnt = 0
     n = nodes.shape[0]
     for q in range(n):
         out[q] = False
@@ -261,10 +260,7 @@ def _within(x, nodes, kinds, reach, move, move_max, d_ref, out):
             break
         if _distance_bound(move, d_ref[q], nodes[q]) >= reach:
             continue
-        if pair_geometry(x, nodes[q], kinds[q], w, nrm, X) < reach:
-            out[q] = True
-            cnt += 1
-    return cnt
+        out[q] = pair_geometry(x, nodes[q], kinds[q], w, nrm, X) < reach
 
 
 @njit(cache=True)
@@ -390,10 +386,10 @@ class EffectBarrierContact(MembraneEffect):
         # within dhat unless some node moved half the margin
         if _max_path(self.x_start, x, self._zero) < 0.5 * self.margin:
             return True
-        if _max_path(self.x_anchor, x, self._zero) < 0.5 * (self.ccd_reach - self.dhat):
+        move_max = node_moves(x, self.x_anchor, self._move)
+        if move_max < 0.5 * (self.ccd_reach - self.dhat):
             # every pair within dhat at x is in the CCD set: those outside it were at least
             # ccd_reach apart at its anchor, and no node has moved half the difference since
-            move_max = node_moves(x, self.x_anchor, self._move)
             near = np.empty(len(self.ccd_nodes), np.bool_)
             _within(x, self.ccd_nodes, self.ccd_kinds, self.dhat, self._move, move_max, self.ccd_d,
                     near)
