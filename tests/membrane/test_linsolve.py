@@ -74,3 +74,27 @@ def test_ldl_sums_duplicate_entries():
     x = s.solve(D, b)
     assert np.allclose(x, np.linalg.solve(A.toarray(), b), rtol=1e-9)
     assert s.n_fallback == 0
+
+
+def test_union_pattern_is_the_set_union_and_places_every_entry():
+    """The contact couplings' pattern merge against a plain set union: sorted columns, every
+    old and every given entry (repeats and entries already present included) at its place."""
+    from seadeploy.physics.inflation.membrane.assembly import union_pattern
+
+    rng = np.random.default_rng(7)
+    n = 40
+    base = sp.random(n, n, density=0.1, random_state=rng, format="csc")
+    base.sort_indices()
+    old = set(zip(base.indices.tolist(), np.repeat(np.arange(n), np.diff(base.indptr)).tolist()))
+    rows = rng.integers(0, n, 300)
+    cols = rng.integers(0, n, 300)
+    rows[:20], cols[:20] = base.indices[:20], np.repeat(np.arange(n), np.diff(base.indptr))[:20]
+    indptr, indices, pos_old, pos_new = union_pattern(base.indptr, base.indices, rows, cols)
+    col_of = np.repeat(np.arange(n), np.diff(indptr))
+    got = set(zip(indices.tolist(), col_of.tolist()))
+    assert got == old | set(zip(rows.tolist(), cols.tolist()))
+    assert len(got) == len(indices)  # no duplicates
+    assert all(np.all(np.diff(indices[indptr[j]:indptr[j + 1]]) > 0) for j in range(n))
+    base_col = np.repeat(np.arange(n), np.diff(base.indptr))
+    assert np.array_equal(indices[pos_old], base.indices) and np.array_equal(col_of[pos_old], base_col)
+    assert np.array_equal(indices[pos_new], rows) and np.array_equal(col_of[pos_new], cols)

@@ -17,7 +17,7 @@ import scipy.sparse as sp
 from numba import njit
 
 __all__ = ["Pattern", "build_pattern", "scatter_elements", "scatter_diag", "gather_free",
-           "scatter_node_blocks"]
+           "scatter_node_blocks", "scatter_coupling_blocks", "union_pattern"]
 
 
 @dataclass
@@ -190,3 +190,55 @@ def gather_free(gnode, free_of, out):
             f = free_of[a * 3 + i]
             if f >= 0:
                 out[f] += gnode[a, i]
+
+
+@njit(cache=True)
+def union_pattern(indptr, indices, rows, cols):
+    """CSC union of a sorted pattern ``(indptr, indices)`` and the entries ``(rows, cols)``
+    (any order, repeats allowed). Returns the union's ``indptr`` and ``indices`` (each
+    column sorted), each old entry's position in it and each given entry's position."""
+    n = indptr.shape[0] - 1
+    E = rows.shape[0]
+    start = np.zeros(n + 1, np.int64)
+    for e in range(E):
+        start[cols[e] + 1] += 1
+    for j in range(n):
+        start[j + 1] += start[j]
+    bucket = np.empty(E, np.int64)
+    fill = start[:n].copy()
+    for e in range(E):
+        c = cols[e]
+        bucket[fill[c]] = rows[e]
+        fill[c] += 1
+    out_ptr = np.zeros(n + 1, np.int64)
+    out_idx = np.empty(indices.shape[0] + E, np.int64)
+    pos_old = np.empty(indices.shape[0], np.int64)
+    q = 0
+    for j in range(n):
+        seg = np.sort(bucket[start[j]:start[j + 1]])
+        a, a1 = indptr[j], indptr[j + 1]
+        k, m = 0, seg.shape[0]
+        while a < a1 or k < m:
+            if k < m and (a >= a1 or seg[k] < indices[a]):
+                v = seg[k]
+            else:
+                v = indices[a]
+                pos_old[a] = q
+                a += 1
+            out_idx[q] = v
+            q += 1
+            while k < m and seg[k] == v:
+                k += 1
+        out_ptr[j + 1] = q
+    pos_new = np.empty(E, np.int64)
+    for e in range(E):
+        lo, hi = out_ptr[cols[e]], out_ptr[cols[e] + 1] - 1
+        r = rows[e]
+        while lo < hi:
+            mid = (lo + hi) // 2
+            if out_idx[mid] < r:
+                lo = mid + 1
+            else:
+                hi = mid
+        pos_new[e] = lo
+    return out_ptr, out_idx[:q], pos_old, pos_new

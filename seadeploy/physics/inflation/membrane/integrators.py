@@ -38,6 +38,7 @@ from seadeploy.physics.inflation.membrane.assembly import (
     scatter_diag,
     scatter_elements,
     scatter_node_blocks,
+    union_pattern,
 )
 from seadeploy.physics.inflation.membrane.builder import MembraneModel, Topology, build_topology
 from seadeploy.physics.inflation.membrane.effects.base import EffectContext, EffectSet
@@ -47,8 +48,8 @@ from seadeploy.physics.inflation.membrane.linsolve import make_linear_solver
 from seadeploy.physics.inflation.membrane.volume import (
     add_pressure_hessian,
     group_centroids,
-    group_volume_grad_dense,
     group_volume_grads,
+    group_volume_grads_each,
     group_volumes,
 )
 
@@ -123,7 +124,7 @@ class ImplicitIntegrator:
         self.blocks = np.zeros((n, 3, 3))
         self.active = np.zeros(n, np.bool_)
         self.water_u = np.zeros((n, 3))
-        self.gtmp = np.zeros((n, 3))
+        self.gtmp = np.zeros((0, n, 3))
         self.topo: Topology | None = None
         self.coupling: list = []
         self.vented = np.zeros(0, np.bool_)
@@ -148,10 +149,9 @@ class ImplicitIntegrator:
         self.vol = np.zeros(self.topo.n_groups)
         self.Mfree = np.zeros(pat.n_free)
         gather_free(np.repeat(self.M[:, None], 3, axis=1), pat.free_of, self.Mfree)
-        # the base pattern's entries as sorted keys col * n + row (CSC order), for the unions
+        # the unions merge into the base pattern column by column: it must be sorted CSC
         bcol = np.repeat(np.arange(pat.n, dtype=np.int64), np.diff(pat.indptr))
-        self._base_keys = bcol * pat.n + pat.indices
-        assert np.all(np.diff(self._base_keys) > 0), "base pattern must be sorted CSC"
+        assert np.all(np.diff(bcol * pat.n + pat.indices) > 0), "base pattern must be sorted CSC"
         self._uk = None
         return self.topo
 
@@ -246,10 +246,12 @@ class ImplicitIntegrator:
             scatter_diag(self.data, pat.diag_pos, (alpha * alpha) * self.Mfree)
             scatter_node_blocks(self.data, pat.node_pos, self.blocks, self.active)
             Ps = self.ctl.pressure_scale_Pa
+            if self.gtmp.shape[0] != topo.n_groups:
+                self.gtmp = np.zeros((topo.n_groups, mdl.n_nodes, 3))
+            group_volume_grads_each(x, tris, vgrp, self.origin, self.gtmp)
+            gf = np.zeros(pat.n_free)
             for k in range(topo.n_groups):
-                group_volume_grad_dense(x, tris, vgrp, self.origin, k, self.gtmp)
-                gf = np.zeros(pat.n_free)
-                gather_free(self.gtmp, pat.free_of, gf)
+                gather_free(self.gtmp[k], pat.free_of, gf)
                 d = pat.border_dofs[k]
                 self.data[pat.border_col[k]] = -gf[d] * Ps
                 if self.vented[k]:
@@ -302,23 +304,22 @@ class ImplicitIntegrator:
         nodes = np.concatenate([c[0] for c in self.coupling]).astype(np.int64)
         P = len(nodes)
         nk = (np.repeat(nodes, 4, axis=1) * N + np.tile(nodes, (1, 4))).ravel()
-        uk, inv = np.unique(nk, return_inverse=True)
-        if self._uk is not None and len(uk) and uk[-1] <= self._uk[-1] and np.all(
-                self._uk[np.minimum(np.searchsorted(self._uk, uk), len(self._uk) - 1)] == uk):
-            blockpos = self._blockpos[np.searchsorted(self._uk, uk)]
-        else:
+        pos = None
+        if self._uk is not None:  # every node pair already in the union: its blocks stand
+            pos = np.searchsorted(self._uk, nk)
+            if not np.array_equal(self._uk[np.minimum(pos, len(self._uk) - 1)], nk):
+                pos = None
+        if pos is None:
+            uk = np.unique(nk)
             # within a step the union only grows (pairs switch on and off across iterations:
             # each new union is a new analysis of the factor); a new step starts from its pairs
             if self._uk is not None and self._union_token == self._step_token:
-                uk_all = np.union1d(uk, self._uk)
-                self._build_pattern(uk_all)
-                blockpos = self._blockpos[np.searchsorted(self._uk, uk)]
-            else:
-                self._build_pattern(uk)
-                blockpos = self._blockpos
-        # pair p's node pair (a, b) is block inv[p, 4 a + b] of ``blockpos``
-        self._blockpos_step = np.ascontiguousarray(blockpos)
-        block_of = inv.reshape(P, 16).astype(np.int64)
+                uk = np.union1d(uk, self._uk)
+            self._build_pattern(uk)
+            pos = np.searchsorted(self._uk, nk)
+        # pair p's node pair (a, b) is block block_of[p, 4 a + b] of the union's ``_blockpos``
+        self._blockpos_step = self._blockpos
+        block_of = pos.reshape(P, 16)
         self._block_of = []
         o = 0
         for c in self.coupling:
@@ -340,19 +341,12 @@ class ImplicitIntegrator:
         c = fo[3 * (uk % N)[:, None, None] + comp[None, None, :]]
         r, c = np.broadcast_arrays(r, c)
         valid = (r >= 0) & (c >= 0)
-        ck = np.where(valid, c.astype(np.int64) * n + r, -1)
-        bk = self._base_keys
-        ckv = ck[valid]
-        pos = np.minimum(np.searchsorted(bk, ckv), len(bk) - 1)
-        new = np.unique(ckv[bk[pos] != ckv])  # tied nodes share DOFs: dedupe
-        keys = np.insert(bk, np.searchsorted(bk, new), new)
-        self._pos_base = np.arange(len(bk)) + np.searchsorted(new, bk)
-        blockpos = np.full(ck.shape, -1, np.int64)
-        blockpos[valid] = np.searchsorted(keys, ckv)
-        indices = (keys % n).astype(np.int32)
-        indptr = np.zeros(n + 1, np.int32)
-        np.cumsum(np.bincount(keys // n, minlength=n), out=indptr[1:])
-        self._u_mat = sp.csc_matrix((np.zeros(len(keys)), indices, indptr), shape=(n, n))
+        indptr, indices, self._pos_base, pos = union_pattern(pat.indptr, pat.indices, r[valid],
+                                                             c[valid])
+        blockpos = np.full(r.shape, -1, np.int64)
+        blockpos[valid] = pos
+        self._u_mat = sp.csc_matrix((np.zeros(len(indices)), indices.astype(np.int32),
+                                     indptr.astype(np.int32)), shape=(n, n))
         self._uk, self._blockpos = uk, blockpos
 
     def _merit(self, rf, rg, fscale, kref):

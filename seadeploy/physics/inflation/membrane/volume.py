@@ -17,7 +17,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["group_centroids", "group_volumes", "group_volume_grads", "add_pressure_hessian",
+__all__ = ["group_centroids", "group_volumes", "group_volume_grads", "group_volume_grads_each",
+           "add_pressure_hessian",
            "group_z_moments"]
 
 
@@ -85,18 +86,20 @@ def group_volume_grads(x, tris, tri_group, origin, scale, gnode):
 
 
 @njit(cache=True)
-def group_volume_grad_dense(x, tris, tri_group, origin, g, gnode):
-    """``dV_g/dx`` of one group into the node array ``gnode`` (zeroed here)."""
-    gnode[:] = 0.0
+def group_volume_grads_each(x, tris, tri_group, origin, out):
+    """``dV_g/dx`` of every group at once into ``out`` (n_groups, n, 3; zeroed here), for the
+    bordering rows and columns of the Newton matrix."""
+    out[:] = 0.0
     for e in range(tris.shape[0]):
-        if tri_group[e] != g:
+        g = tri_group[e]
+        if g < 0:
             continue
         a = x[tris[e, 0]] - origin[g]
         b = x[tris[e, 1]] - origin[g]
         c = x[tris[e, 2]] - origin[g]
-        _cross(b, c, gnode[tris[e, 0]], 1.0 / 6.0)
-        _cross(c, a, gnode[tris[e, 1]], 1.0 / 6.0)
-        _cross(a, b, gnode[tris[e, 2]], 1.0 / 6.0)
+        _cross(b, c, out[g, tris[e, 0]], 1.0 / 6.0)
+        _cross(c, a, out[g, tris[e, 1]], 1.0 / 6.0)
+        _cross(a, b, out[g, tris[e, 2]], 1.0 / 6.0)
 
 
 @njit(cache=True)
