@@ -72,7 +72,7 @@ def bench_assembly(sizes=(1_000, 10_000, 100_000)):
               f"{topo.pattern.nnz:9d} {t_pat:9.3g}")
 
 
-def bench_seed(t_end_s: float, element_size_m: float):
+def bench_seed(t_end_s: float, element_size_m: float, linear_solver: str | None = None):
     from seadeploy.effects import Effect as E
     from seadeploy.payload.tube import TubeSpec
     from seadeploy.physics.inflation.base import InflationConditions, InflowConstant
@@ -80,8 +80,10 @@ def bench_seed(t_end_s: float, element_size_m: float):
     from seadeploy.physics.inflation.membrane.tier import InflationMembrane
 
     effects = frozenset({E.WRINKLING, E.GRAVITY, E.BUOYANCY, E.DRAG, E.ADDED_MASS, E.CONTACT})
-    spec = InflationMembraneSpec(element_size_m=element_size_m)
-    print(f"# seed tube 1, 3 ml/s, effects {sorted(map(str, effects))}, element {element_size_m} m")
+    spec = InflationMembraneSpec(element_size_m=element_size_m,
+                                 **({"linear_solver": linear_solver} if linear_solver else {}))
+    print(f"# seed tube 1, 3 ml/s, effects {sorted(map(str, effects))}, element {element_size_m} m, "
+          f"linear solver {spec.linear_solver}")
     r = InflationMembrane(spec).simulate(TubeSpec(), InflationConditions(), InflowConstant(3e-6),
                                          effects=effects, t_end_s=t_end_s)
     d = r.diagnostics
@@ -137,13 +139,15 @@ def main():
     ap.add_argument("--t-end", type=float, default=16.0)
     ap.add_argument("--element-size", type=float, default=4.5e-3)
     ap.add_argument("--max-elements", type=int, default=100_000)
+    ap.add_argument("--linear-solver", default=None,
+                    help="the seed run's Newton solver (default: the spec's)")
     a = ap.parse_args()
     if "assembly" in a.sections:
         bench_assembly(tuple(s for s in (1_000, 10_000, 100_000) if s <= a.max_elements))
     if "explicit" in a.sections:
         bench_explicit()
     if "seed" in a.sections:
-        bench_seed(a.t_end, a.element_size)
+        bench_seed(a.t_end, a.element_size, a.linear_solver)
 
 
 if __name__ == "__main__":

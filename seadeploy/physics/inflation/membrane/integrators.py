@@ -40,6 +40,7 @@ from seadeploy.physics.inflation.membrane.assembly import (
     scatter_node_blocks,
     union_pattern,
 )
+from seadeploy.physics.inflation.membrane.blockldl import dof_blocks
 from seadeploy.physics.inflation.membrane.builder import MembraneModel, Topology, build_topology
 from seadeploy.physics.inflation.membrane.effects.base import EffectContext, EffectSet
 from seadeploy.physics.inflation.membrane.energy import membrane_eval
@@ -140,6 +141,8 @@ class ImplicitIntegrator:
     def set_topology(self, held: tuple) -> Topology:
         self.topo = build_topology(self.model, held, bordered=True, tie_flow=self.tie_flow)
         pat = self.topo.pattern
+        if hasattr(self.solver, "set_blocks"):  # a block solver: the unknowns' node blocks
+            self.solver.set_blocks(*dof_blocks(pat.free_of, pat.n_free, pat.n_border))
         self.hv = np.zeros((len(self.topo.vol_tris), 9, 9))
         self._orifice_ga = np.array([o[0] for o in self.topo.orifices], np.int64)
         self._orifice_gb = np.array([o[1] for o in self.topo.orifices], np.int64)

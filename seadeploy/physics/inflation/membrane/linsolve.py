@@ -179,8 +179,13 @@ class LinearSolverLDL:
 
 
 def make_linear_solver(name: str):
-    """Solver by name: ``ldl`` (QDLDL, SuperLU fallback), ``superlu`` (MMD_AT_PLUS_A),
+    """Solver by name: ``block_ldl`` (3 x 3 block LDL^T, SuperLU fallback), ``ldl`` (QDLDL,
+    SuperLU fallback), ``superlu`` (MMD_AT_PLUS_A),
     ``superlu_colamd``, ``spsolve``."""
+    if name == "block_ldl":
+        from seadeploy.physics.inflation.membrane.blockldl import LinearSolverBlockLDL
+
+        return LinearSolverBlockLDL()
     if name == "ldl":
         return LinearSolverLDL()
     if name == "superlu":
@@ -189,4 +194,5 @@ def make_linear_solver(name: str):
         return LinearSolverSuperLU("COLAMD")
     if name == "spsolve":
         return LinearSolverSpsolve()
-    raise ValueError(f"unknown linear solver '{name}'; known: ldl, superlu, superlu_colamd, spsolve")
+    raise ValueError(f"unknown linear solver '{name}'; known: block_ldl, ldl, superlu, "
+                     "superlu_colamd, spsolve")

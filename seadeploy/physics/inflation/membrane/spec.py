@@ -108,7 +108,7 @@ class InflationMembraneSpec(FrozenSpec):
                     "fraction of the tube's length from the inlet end, in a straight line (-)")
     stop_when_deployed: bool = Field(True, description="end the run at deployment")
     record_interval_s: PositiveFloat = Field(0.1, description="recorder cadence (s of sim time)")
-    linear_solver: Literal["ldl", "superlu", "superlu_colamd", "spsolve"] = Field(
+    linear_solver: Literal["block_ldl", "ldl", "superlu", "superlu_colamd", "spsolve"] = Field(
         "ldl", description="sparse solver for the Newton systems: ldl (QDLDL, symbolic analysis "
                            "kept across iterations, SuperLU fallback) or SuperLU")
     max_steps: PositiveInt = Field(200_000, description="safety cap on time steps (-)")

@@ -1,0 +1,421 @@
+"""Sparse LDL^T in 3 x 3 blocks: one block per node (its three displacement components), the
+control volumes' pressures packed three to a block and ordered last.
+
+The Newton matrix of the membrane is a node-level pattern of dense 3 x 3 blocks (elements,
+lumped masses, contact pairs couple whole nodes), bordered by one row and column per control
+volume. A scalar factorisation (QDLDL) pays an index lookup for every multiply-add; here the
+elimination runs on the node graph -- a fill-reducing ordering of the nodes (AMD, from QDLDL's
+analysis of the node graph), its elimination tree, then an up-looking numeric factorisation
+whose every update is a 3 x 3 block product -- and does the same arithmetic with a ninth of the
+index work. ``D`` is block diagonal; each 3 x 3 pivot block is kept as its own LDL^T (applied
+by substitution, not as an explicit inverse, which loses digits on the film's blocks: in-plane
+stiffness against out-of-plane inertia). The pressure blocks come last: their pivots are
+the Schur complement of the displacements, the quasi-definite structure's negative part.
+Components that carry no unknown (a fixed component of a free node, the padding of the last
+pressure block) get a unit diagonal and decouple.
+
+:class:`LinearSolverBlockLDL` keeps the ordering and the symbolic factorisation while the block
+pattern stays inside the one analysed (each Newton iteration is a numeric factorisation only);
+a solve whose residual is not at round-off is redone with SuperLU, as the scalar LDL does.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import scipy.sparse as sp
+from numba import njit
+
+__all__ = ["LinearSolverBlockLDL", "dof_blocks"]
+
+
+def dof_blocks(free_of: np.ndarray, n_free: int, n_border: int):
+    """Block and component of every unknown of a bordered membrane system, and the number of
+    node blocks: a free DOF's block is its node's (tied nodes share their DOFs, so one block),
+    a pressure ``g`` is component ``g % 3`` of pressure block ``g // 3`` after the node
+    blocks."""
+    block = np.full(n_free + n_border, -1, np.int64)
+    comp = np.zeros(n_free + n_border, np.int64)
+    fo = free_of.reshape(-1, 3)
+    node, c = np.nonzero(fo >= 0)
+    d = fo[node, c]
+    first = np.full(n_free, -1, np.int64)
+    # a DOF's owner is the first node that carries it (scan in node order)
+    order = np.argsort(node, kind="stable")
+    d_o, node_o, c_o = d[order], node[order], c[order]
+    seen = np.zeros(n_free, bool)
+    keep = np.zeros(len(d_o), bool)
+    for i in range(len(d_o)):  # once per topology; n_free entries
+        if not seen[d_o[i]]:
+            seen[d_o[i]] = True
+            keep[i] = True
+    first[d_o[keep]] = node_o[keep]
+    comp[d_o[keep]] = c_o[keep]
+    owners, blk = np.unique(first, return_inverse=True)
+    block[:n_free] = blk
+    nb = len(owners)
+    g = np.arange(n_border)
+    block[n_free:] = nb + g // 3
+    comp[n_free:] = g % 3
+    return block, comp, nb
+
+
+@njit(cache=True)
+def _etree(n, Ap, Ai):
+    """Elimination tree and the number of blocks in each column of L, from the upper block
+    pattern (column j holds rows i <= j)."""
+    parent = np.full(n, -1, np.int64)
+    flag = np.full(n, -1, np.int64)
+    Lnz = np.zeros(n, np.int64)
+    for j in range(n):
+        flag[j] = j
+        for p in range(Ap[j], Ap[j + 1]):
+            i = Ai[p]
+            while i < j and flag[i] != j:
+                if parent[i] == -1:
+                    parent[i] = j
+                Lnz[i] += 1
+                flag[i] = j
+                i = parent[i]
+    return parent, Lnz
+
+
+@njit(cache=True)
+def _block_solve(F, b0, b1, b2, out):
+    """``out = P^-1 b`` for a 3 x 3 pivot block kept as its LDL^T factors ``F`` (1/d on the
+    diagonal, l below)."""
+    z1 = b1 - F[1, 0] * b0
+    z2 = b2 - F[2, 0] * b0 - F[2, 1] * z1
+    w0, w1, w2 = b0 * F[0, 0], z1 * F[1, 1], z2 * F[2, 2]
+    w1 -= F[2, 1] * w2
+    w0 -= F[1, 0] * w1 + F[2, 0] * w2
+    out[0] = w0
+    out[1] = w1
+    out[2] = w2
+
+
+@njit(cache=True)
+def _factor(n, Ap, Ai, Ax, parent, Lp, Li, Lx, D, Dinv, y, flag, stack, pattern, nxt):
+    """Up-looking block LDL^T: row k of L from the sparse triangular solve along the
+    elimination tree, ``y_i = L_ki D_i``; every update a 3 x 3 product. False on a singular
+    pivot block."""
+    for i in range(n):
+        nxt[i] = Lp[i]
+        flag[i] = -1
+    for k in range(n):
+        top = n
+        flag[k] = k
+        Dk = D[k]
+        for a in range(3):
+            for b in range(3):
+                Dk[a, b] = 0.0
+        for p in range(Ap[k], Ap[k + 1]):
+            i = Ai[p]
+            if i == k:
+                for a in range(3):
+                    for b in range(3):
+                        Dk[a, b] = Ax[p, a, b]
+                continue
+            for a in range(3):
+                for b in range(3):
+                    y[i, a, b] = Ax[p, b, a]
+            ln = 0
+            j = i
+            while flag[j] != k:
+                stack[ln] = j
+                ln += 1
+                flag[j] = k
+                j = parent[j]
+            while ln > 0:
+                top -= 1
+                ln -= 1
+                pattern[top] = stack[ln]
+        for t in range(top, n):
+            i = pattern[t]
+            yi = y[i]
+            for q in range(Lp[i], nxt[i]):
+                yr = y[Li[q]]
+                L = Lx[q]
+                for a in range(3):
+                    y0, y1, y2 = yi[a, 0], yi[a, 1], yi[a, 2]
+                    for b in range(3):
+                        yr[a, b] -= y0 * L[b, 0] + y1 * L[b, 1] + y2 * L[b, 2]
+            q = nxt[i]
+            nxt[i] += 1
+            Li[q] = k
+            Lk = Lx[q]
+            for a in range(3):
+                _block_solve(Dinv[i], yi[a, 0], yi[a, 1], yi[a, 2], Lk[a])
+            for a in range(3):
+                y0, y1, y2 = yi[a, 0], yi[a, 1], yi[a, 2]
+                for b in range(3):
+                    Dk[a, b] -= y0 * Lk[b, 0] + y1 * Lk[b, 1] + y2 * Lk[b, 2]
+            for a in range(3):
+                for b in range(3):
+                    yi[a, b] = 0.0
+        # the pivot block's own LDL^T (unit lower l, diagonal d), kept as 1/d and l
+        d0 = Dk[0, 0]
+        if not (d0 != 0.0 and np.isfinite(d0)):
+            return False
+        l10 = Dk[1, 0] / d0
+        l20 = Dk[2, 0] / d0
+        d1 = Dk[1, 1] - l10 * Dk[1, 0]
+        if not (d1 != 0.0 and np.isfinite(d1)):
+            return False
+        l21 = (Dk[2, 1] - l20 * Dk[1, 0]) / d1
+        d2 = Dk[2, 2] - l20 * Dk[2, 0] - l21 * l21 * d1
+        if not (d2 != 0.0 and np.isfinite(d2)):
+            return False
+        Dv = Dinv[k]
+        Dv[0, 0] = 1.0 / d0
+        Dv[1, 1] = 1.0 / d1
+        Dv[2, 2] = 1.0 / d2
+        Dv[1, 0] = l10
+        Dv[2, 0] = l20
+        Dv[2, 1] = l21
+    return True
+
+
+@njit(cache=True)
+def _solve(n, Lp, Li, Lx, Dinv, x):
+    """``x <- (L D L^T)^-1 x`` in place (x: (n, 3), permuted block order)."""
+    for i in range(n):
+        x0, x1, x2 = x[i, 0], x[i, 1], x[i, 2]
+        for q in range(Lp[i], Lp[i + 1]):
+            r = Li[q]
+            L = Lx[q]
+            for a in range(3):
+                x[r, a] -= L[a, 0] * x0 + L[a, 1] * x1 + L[a, 2] * x2
+    for i in range(n):
+        _block_solve(Dinv[i], x[i, 0], x[i, 1], x[i, 2], x[i])
+    for i in range(n - 1, -1, -1):
+        s0, s1, s2 = 0.0, 0.0, 0.0
+        for q in range(Lp[i], Lp[i + 1]):
+            r = Li[q]
+            L = Lx[q]
+            s0 += L[0, 0] * x[r, 0] + L[1, 0] * x[r, 1] + L[2, 0] * x[r, 2]
+            s1 += L[0, 1] * x[r, 0] + L[1, 1] * x[r, 1] + L[2, 1] * x[r, 2]
+            s2 += L[0, 2] * x[r, 0] + L[1, 2] * x[r, 1] + L[2, 2] * x[r, 2]
+        x[i, 0] -= s0
+        x[i, 1] -= s1
+        x[i, 2] -= s2
+
+
+@njit(cache=True)
+def _scatter(Ax, data, src, slot, ca, cb, pad_slot, pad_c):
+    """The stored entries into the upper block array; a unit diagonal where no unknown is."""
+    Ax[:] = 0.0
+    for e in range(src.shape[0]):
+        Ax[slot[e], ca[e], cb[e]] = data[src[e]]
+    for k in range(pad_slot.shape[0]):
+        Ax[pad_slot[k], pad_c[k], pad_c[k]] = 1.0
+
+
+@njit(cache=True)
+def _block_pattern(indptr, indices, block, nbt, col_ptr, cols):
+    """Block pattern of a (structurally symmetric) CSC matrix: per block column, its sorted
+    block rows, the diagonal included. ``cols[col_ptr[b]:col_ptr[b + 1]]`` are block b's
+    columns."""
+    mark = np.full(nbt, -1, np.int64)
+    ptr = np.zeros(nbt + 1, np.int64)
+    out = np.empty(indices.shape[0] + nbt, np.int64)
+    q = 0
+    for bc in range(nbt):
+        s0 = q
+        mark[bc] = bc
+        out[q] = bc
+        q += 1
+        for t in range(col_ptr[bc], col_ptr[bc + 1]):
+            c = cols[t]
+            for p in range(indptr[c], indptr[c + 1]):
+                br = block[indices[p]]
+                if mark[br] != bc:
+                    mark[br] = bc
+                    out[q] = br
+                    q += 1
+        out[s0:q] = np.sort(out[s0:q])
+        ptr[bc + 1] = q
+    return ptr, out[:q]
+
+
+@njit(cache=True)
+def _within(ptr, idx, ptr0, idx0):
+    """Whether every entry of block pattern (ptr, idx) is in (ptr0, idx0) (sorted columns)."""
+    for j in range(ptr.shape[0] - 1):
+        a, a1 = ptr0[j], ptr0[j + 1]
+        for p in range(ptr[j], ptr[j + 1]):
+            v = idx[p]
+            while a < a1 and idx0[a] < v:
+                a += 1
+            if a == a1 or idx0[a] != v:
+                return False
+    return True
+
+
+@njit(cache=True)
+def _entry_map(indptr, indices, pos, comp, Ap, Ai, csr):
+    """For each stored entry in the upper blocks (both triangles of a diagonal block): its
+    index, its block slot in the permuted upper pattern and its two components."""
+    n = indptr.shape[0] - 1
+    m = indices.shape[0]
+    src = np.empty(m, np.int64)
+    slot = np.empty(m, np.int64)
+    ca = np.empty(m, np.int64)
+    cb = np.empty(m, np.int64)
+    q = 0
+    for j in range(n):
+        for p in range(indptr[j], indptr[j + 1]):
+            r, c = (j, indices[p]) if csr else (indices[p], j)
+            pr, pc = pos[r], pos[c]
+            if pr > pc:
+                continue
+            lo, hi = Ap[pc], Ap[pc + 1] - 1
+            while lo < hi:
+                mid = (lo + hi) // 2
+                if Ai[mid] < pr:
+                    lo = mid + 1
+                else:
+                    hi = mid
+            src[q] = p
+            slot[q] = lo
+            ca[q] = comp[r]
+            cb[q] = comp[c]
+            q += 1
+    return src[:q], slot[:q], ca[:q], cb[:q]
+
+
+def _amd(n_nodes: int, keys: np.ndarray) -> np.ndarray:
+    """Fill-reducing order of a node graph (sorted keys ``i * n + j``, diagonal included):
+    QDLDL's AMD, read from its factorisation of a diagonally dominant matrix on that graph."""
+    import qdldl
+
+    i, j = keys // n_nodes, keys % n_nodes
+    up = i <= j
+    vals = np.where(i[up] == j[up], float(n_nodes + 1), 1.0)
+    G = sp.csc_matrix((vals, (i[up], j[up])), shape=(n_nodes, n_nodes))
+    return np.asarray(qdldl.Solver(G, upper=True).factors()[2], np.int64)
+
+
+class LinearSolverBlockLDL:
+    """Block LDL^T of bordered membrane systems (see the module docstring). Needs the unknowns'
+    blocks (:meth:`set_blocks`); without them it solves with the scalar LDL."""
+
+    name = "block_ldl"
+
+    def __init__(self, residual_rtol: float = 1e-9):
+        from seadeploy.physics.inflation.membrane.linsolve import (
+            LinearSolverLDL,
+            LinearSolverSuperLU,
+        )
+
+        self.rtol = residual_rtol
+        self.fallback = LinearSolverSuperLU("MMD_AT_PLUS_A")
+        self._scalar = LinearSolverLDL(residual_rtol)
+        self.n_factor = 0
+        self.n_analyse = 0
+        self.n_fallback = 0
+        self.time_s = 0.0
+        self._block = None
+        self._src = None
+        self._keys = None
+
+    def set_blocks(self, block: np.ndarray, comp: np.ndarray, n_node_blocks: int) -> None:
+        """Block and component (0-2) of every unknown; the blocks from ``n_node_blocks`` on
+        (pressures) are ordered last."""
+        self._block = np.asarray(block, np.int64)
+        self._comp = np.asarray(comp, np.int64)
+        self._nbt = int(self._block.max()) + 1 if len(self._block) else 0
+        self._n_node = int(n_node_blocks)
+        order = np.argsort(self._block, kind="stable")
+        self._cols = order.astype(np.int64)
+        self._col_ptr = np.zeros(self._nbt + 1, np.int64)
+        np.cumsum(np.bincount(self._block, minlength=self._nbt), out=self._col_ptr[1:])
+        self._src = None
+        self._keys = None
+
+    # analysis ---------------------------------------------------------------------------
+    def _analyse(self, ptr: np.ndarray, idx: np.ndarray) -> None:
+        """Ordering and symbolic factorisation of the block pattern (both triangles)."""
+        nbt, n_node = self._nbt, self._n_node
+        bc = np.repeat(np.arange(nbt, dtype=np.int64), np.diff(ptr))
+        node = (bc < n_node) & (idx < n_node)
+        perm = (_amd(n_node, idx[node] * n_node + bc[node]) if n_node
+                else np.zeros(0, np.int64))
+        perm = np.r_[perm, np.arange(n_node, nbt)]  # pressure blocks last
+        iperm = np.empty(nbt, np.int64)
+        iperm[perm] = np.arange(nbt)
+        pi, pj = iperm[idx], iperm[bc]
+        up = pi <= pj
+        ukeys = np.sort(pj[up] * nbt + pi[up])
+        Ai = ukeys % nbt
+        Ap = np.zeros(nbt + 1, np.int64)
+        np.cumsum(np.bincount(ukeys // nbt, minlength=nbt), out=Ap[1:])
+        parent, Lnz = _etree(nbt, Ap, Ai)
+        Lp = np.zeros(nbt + 1, np.int64)
+        np.cumsum(Lnz, out=Lp[1:])
+        self._bpat = (ptr, idx)
+        self._Ap, self._Ai, self._parent, self._Lp = Ap, Ai, parent, Lp
+        self._Ax = np.zeros((len(Ai), 3, 3))
+        self._Li = np.zeros(Lp[-1], np.int64)
+        self._Lx = np.zeros((Lp[-1], 3, 3))
+        self._D = np.zeros((nbt, 3, 3))
+        self._Dinv = np.zeros((nbt, 3, 3))
+        self._work = (np.zeros((nbt, 3, 3)), np.zeros(nbt, np.int64), np.zeros(nbt, np.int64),
+                      np.zeros(nbt, np.int64), np.zeros(nbt, np.int64))
+        # components without an unknown: a unit diagonal
+        have = np.zeros((nbt, 3), bool)
+        have[self._block, self._comp] = True
+        pb, pc = np.nonzero(~have)
+        diag = np.searchsorted(ukeys, iperm[pb] * nbt + iperm[pb])
+        self._pad = (diag.astype(np.int64), pc.astype(np.int64))
+        self._pos = iperm[self._block]
+        self.n_analyse += 1
+
+    def _map(self, A):
+        """Where each stored entry of ``A`` goes in the block array (a new analysis when the
+        block pattern leaves the analysed one); cached on ``A``'s index arrays."""
+        src = (A.indptr, A.indices)
+        c = self._src
+        if c is not None and ((c[0] is src[0] and c[1] is src[1]) or (
+                len(c[0]) == len(src[0]) and len(c[1]) == len(src[1])
+                and np.array_equal(c[0], src[0]) and np.array_equal(c[1], src[1]))):
+            return
+        # a CSR matrix's arrays read as CSC are its transpose: the same block pattern here
+        ptr, idx = _block_pattern(A.indptr, A.indices, self._block, self._nbt, self._col_ptr,
+                                  self._cols)
+        if self._keys is None or not _within(ptr, idx, *self._bpat):
+            self._analyse(ptr, idx)
+            self._keys = True
+        self._emap = _entry_map(A.indptr, A.indices, self._pos, self._comp, self._Ap, self._Ai,
+                                A.format == "csr")
+        self._src = src
+
+    # solve ------------------------------------------------------------------------------
+    def solve(self, A, b: np.ndarray) -> np.ndarray:
+        if self._block is None or len(self._block) != A.shape[0]:
+            return self._scalar.solve(A, b)
+        t0 = time.perf_counter()
+        if A.format not in ("csc", "csr"):
+            A = A.tocsc()
+        self._map(A)
+        src, slot, ca, cb = self._emap
+        _scatter(self._Ax, A.data, src, slot, ca, cb, *self._pad)
+        nbt = self._nbt
+        y, flag, stack, pattern, nxt = self._work
+        ok = _factor(nbt, self._Ap, self._Ai, self._Ax, self._parent, self._Lp, self._Li, self._Lx,
+                     self._D, self._Dinv, y, flag, stack, pattern, nxt)
+        x = None
+        if ok:
+            xb = np.zeros((nbt, 3))
+            xb[self._pos, self._comp] = b
+            _solve(nbt, self._Lp, self._Li, self._Lx, self._Dinv, xb)
+            x = xb[self._pos, self._comp]
+            self.n_factor += 1
+        if x is None or not np.all(np.isfinite(x)) or (
+                np.linalg.norm(A @ x - b) > self.rtol * max(np.linalg.norm(b), 1e-300)):
+            self.n_fallback += 1
+            self.time_s += time.perf_counter() - t0
+            return self.fallback.solve(A, b)
+        self.time_s += time.perf_counter() - t0
+        return x
