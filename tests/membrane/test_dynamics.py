@@ -161,8 +161,11 @@ def test_depth_invariance_of_water_fill(tie_flow):
     released tie merges the chambers or passes the water through its opening."""
     times = []
     for depth in (0.0, 1000.0, 4000.0):
+        # steps of at most 20 ms: at the default 50 ms the deploy time moves by up to 2 % with
+        # the sequence of steps the controller happens to take (round-off in the linear solver
+        # is enough to change it), as large as the effect tested
         r = _run(cond=_conditions(depth), t_end_s=4.0,
-                 spec=InflationMembraneSpec(element_size_m=ES, tie_flow=tie_flow))
+                 spec=InflationMembraneSpec(element_size_m=ES, tie_flow=tie_flow, dt_max_s=0.02))
         assert r.failure is None and r.deployed
         times.append((r.tie_release_times_s[0], r.deploy_time_s))
         assert r.mass_balance_rel_error < 1e-9

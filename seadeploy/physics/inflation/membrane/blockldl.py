@@ -27,7 +27,9 @@ import numpy as np
 import scipy.sparse as sp
 from numba import njit
 
-__all__ = ["LinearSolverBlockLDL", "dof_blocks"]
+__all__ = ["LinearSolverBlockLDL", "dof_blocks", "REORDER_FILL"]
+
+REORDER_FILL = 1.1  # a kept ordering may factor a new pattern with this much more fill per entry
 
 
 def dof_blocks(free_of: np.ndarray, n_free: int, n_border: int):
@@ -38,20 +40,13 @@ def dof_blocks(free_of: np.ndarray, n_free: int, n_border: int):
     block = np.full(n_free + n_border, -1, np.int64)
     comp = np.zeros(n_free + n_border, np.int64)
     fo = free_of.reshape(-1, 3)
-    node, c = np.nonzero(fo >= 0)
+    node, c = np.nonzero(fo >= 0)  # in node order
     d = fo[node, c]
+    # a DOF's owner is the first node that carries it
+    dofs, at = np.unique(d, return_index=True)
     first = np.full(n_free, -1, np.int64)
-    # a DOF's owner is the first node that carries it (scan in node order)
-    order = np.argsort(node, kind="stable")
-    d_o, node_o, c_o = d[order], node[order], c[order]
-    seen = np.zeros(n_free, bool)
-    keep = np.zeros(len(d_o), bool)
-    for i in range(len(d_o)):  # once per topology; n_free entries
-        if not seen[d_o[i]]:
-            seen[d_o[i]] = True
-            keep[i] = True
-    first[d_o[keep]] = node_o[keep]
-    comp[d_o[keep]] = c_o[keep]
+    first[dofs] = node[at]
+    comp[dofs] = c[at]
     owners, blk = np.unique(first, return_inverse=True)
     block[:n_free] = blk
     nb = len(owners)
@@ -319,6 +314,8 @@ class LinearSolverBlockLDL:
         self._block = None
         self._src = None
         self._keys = None
+        self._iperm = None
+        self.n_order = 0
 
     def set_blocks(self, block: np.ndarray, comp: np.ndarray, n_node_blocks: int) -> None:
         """Block and component (0-2) of every unknown; the blocks from ``n_node_blocks`` on
@@ -333,18 +330,13 @@ class LinearSolverBlockLDL:
         np.cumsum(np.bincount(self._block, minlength=self._nbt), out=self._col_ptr[1:])
         self._src = None
         self._keys = None
+        self._iperm = None
 
     # analysis ---------------------------------------------------------------------------
-    def _analyse(self, ptr: np.ndarray, idx: np.ndarray) -> None:
-        """Ordering and symbolic factorisation of the block pattern (both triangles)."""
-        nbt, n_node = self._nbt, self._n_node
-        bc = np.repeat(np.arange(nbt, dtype=np.int64), np.diff(ptr))
-        node = (bc < n_node) & (idx < n_node)
-        perm = (_amd(n_node, idx[node] * n_node + bc[node]) if n_node
-                else np.zeros(0, np.int64))
-        perm = np.r_[perm, np.arange(n_node, nbt)]  # pressure blocks last
-        iperm = np.empty(nbt, np.int64)
-        iperm[perm] = np.arange(nbt)
+    @staticmethod
+    def _symbolic(iperm, ptr, idx, bc):
+        """Upper block pattern under the ordering, elimination tree and L's column pointers."""
+        nbt = len(iperm)
         pi, pj = iperm[idx], iperm[bc]
         up = pi <= pj
         ukeys = np.sort(pj[up] * nbt + pi[up])
@@ -354,6 +346,32 @@ class LinearSolverBlockLDL:
         parent, Lnz = _etree(nbt, Ap, Ai)
         Lp = np.zeros(nbt + 1, np.int64)
         np.cumsum(Lnz, out=Lp[1:])
+        return ukeys, Ai, Ap, parent, Lp
+
+    def _analyse(self, ptr: np.ndarray, idx: np.ndarray) -> None:
+        """Ordering and symbolic factorisation of the block pattern (both triangles). The last
+        ordering is kept while it factors the new pattern with little more fill per entry than
+        it had when computed (contact pairs come and go a few at a time); otherwise AMD anew."""
+        nbt, n_node = self._nbt, self._n_node
+        bc = np.repeat(np.arange(nbt, dtype=np.int64), np.diff(ptr))
+        sym = None
+        if self._iperm is not None:
+            sym = self._symbolic(self._iperm, ptr, idx, bc)
+            if sym[4][-1] / len(sym[0]) > REORDER_FILL * self._fill:
+                sym = None
+        if sym is None:
+            node = (bc < n_node) & (idx < n_node)
+            perm = (_amd(n_node, idx[node] * n_node + bc[node]) if n_node
+                    else np.zeros(0, np.int64))
+            perm = np.r_[perm, np.arange(n_node, nbt)]  # pressure blocks last
+            self._iperm = np.empty(nbt, np.int64)
+            self._iperm[perm] = np.arange(nbt)
+            sym = self._symbolic(self._iperm, ptr, idx, bc)
+            self._fill = sym[4][-1] / len(sym[0])
+            self.n_order += 1
+        iperm = self._iperm
+        Ai, Ap, parent, Lp = sym[1:]
+        ukeys = sym[0]
         self._bpat = (ptr, idx)
         self._Ap, self._Ai, self._parent, self._Lp = Ap, Ai, parent, Lp
         self._Ax = np.zeros((len(Ai), 3, 3))

@@ -85,7 +85,7 @@ class StepControl:
     pressure_tol_Pa: float = 1.0
     pressure_scale_Pa: float = 1.0e4
     line_search_max: int = 6
-    linear_solver: str = "ldl"
+    linear_solver: str = "block_ldl"
     merit_slack: float = 1.0
     predictor_fraction: float = 0.0
 

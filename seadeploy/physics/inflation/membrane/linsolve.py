@@ -1,19 +1,19 @@
 """Pluggable sparse linear solvers for the (bordered) Newton systems.
 
-``LinearSolverLDL`` (default) is QDLDL's sparse LDL^T (the factorisation inside
-OSQP): the bordered matrix is symmetric and quasi-definite (positive inertia
-block, non-positive pressure block), so it factors without pivoting, and the
-AMD ordering and symbolic analysis are kept while the sparsity pattern stays
-inside the one analysed -- each Newton iteration is then a numeric update only
-(measured 0.35 ms against SuperLU's 2.8 ms on a 930-unknown tube system). A
-solve whose residual is not at round-off (a zero or tiny pivot where the
-pressure stiffness makes the block indefinite) is redone with SuperLU.
-``LinearSolverSuperLU`` factorises with SuperLU and the ``MMD_AT_PLUS_A``
-column ordering (fastest of SuperLU's orderings for membrane patterns);
-``LinearSolverSpsolve`` is scipy's one-shot ``spsolve`` for comparison. BLAS threads are pinned for the whole run (:func:`blas_pinned`, threadpoolctl) so
-that solver work does not oversubscribe the cores shared with other processes.
+The default, ``block_ldl`` (:mod:`.blockldl`), is an LDL^T in 3 x 3 node blocks: on the seed
+tube's systems its numeric factorisation takes 1.3 ms against QDLDL's 2.7 ms (1506 unknowns).
+``LinearSolverLDL`` is QDLDL's scalar sparse LDL^T (the factorisation inside OSQP): the
+bordered matrix is symmetric and quasi-definite (positive inertia block, non-positive pressure
+block), so it factors without pivoting, and the AMD ordering and symbolic analysis are kept
+while the sparsity pattern stays inside the one analysed -- each Newton iteration is then a
+numeric update only (measured 0.35 ms against SuperLU's 2.8 ms on a 930-unknown tube system).
+A solve whose residual is not at round-off (a zero or tiny pivot where the pressure stiffness
+makes the block indefinite) is redone with SuperLU. ``LinearSolverSuperLU`` factorises with
+SuperLU and the ``MMD_AT_PLUS_A`` column ordering (fastest of SuperLU's orderings for membrane
+patterns); ``LinearSolverSpsolve`` is scipy's one-shot ``spsolve`` for comparison. BLAS threads
+are pinned for the whole run (:func:`blas_pinned`, threadpoolctl) so that solver work does not
+oversubscribe the cores shared with other processes.
 """
-
 from __future__ import annotations
 
 import time

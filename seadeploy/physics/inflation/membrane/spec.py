@@ -109,6 +109,8 @@ class InflationMembraneSpec(FrozenSpec):
     stop_when_deployed: bool = Field(True, description="end the run at deployment")
     record_interval_s: PositiveFloat = Field(0.1, description="recorder cadence (s of sim time)")
     linear_solver: Literal["block_ldl", "ldl", "superlu", "superlu_colamd", "spsolve"] = Field(
-        "ldl", description="sparse solver for the Newton systems: ldl (QDLDL, symbolic analysis "
-                           "kept across iterations, SuperLU fallback) or SuperLU")
+        "block_ldl", description="sparse solver for the Newton systems: block_ldl (LDL^T in 3 x 3 "
+                                 "node blocks, ordering and symbolic analysis kept across "
+                                 "iterations, SuperLU fallback), ldl (QDLDL, the same in scalars) "
+                                 "or SuperLU")
     max_steps: PositiveInt = Field(200_000, description="safety cap on time steps (-)")

@@ -1,0 +1,132 @@
+"""The 3 x 3 block LDL^T against dense solves: node blocks with missing components, the pressure
+blocks last and padded, pattern reuse and growth, the SuperLU fallback, and a whole inflation run
+against the scalar LDL."""
+
+import math
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from seadeploy.physics.inflation.membrane.blockldl import LinearSolverBlockLDL, dof_blocks
+from seadeploy.physics.inflation.membrane.linsolve import make_linear_solver
+
+
+def _block_system(rng, n_nodes=40, n_border=2, missing=5, couplings=60):
+    """A bordered system as the membrane's: SPD node blocks (a few nodes with a fixed component,
+    so fewer than three unknowns), node-to-node 3 x 3 couplings, one border row/column per
+    pressure with a negative compliance on the diagonal."""
+    comps = [[0, 1, 2] for _ in range(n_nodes)]
+    for a in rng.choice(n_nodes, missing, replace=False):
+        comps[a] = sorted(rng.choice(3, int(rng.integers(1, 3)), replace=False).tolist())
+    block = np.concatenate([[a] * len(c) for a, c in enumerate(comps)]).astype(np.int64)
+    comp = np.concatenate(comps).astype(np.int64)
+    nf = len(block)
+    pairs = {(a, a) for a in range(n_nodes)}
+    for _ in range(couplings):
+        a, b = rng.choice(n_nodes, 2, replace=False)
+        pairs |= {(a, b), (b, a)}
+    R = np.zeros((nf, nf))
+    for a, b in pairs:
+        ia, ib = np.flatnonzero(block == a), np.flatnonzero(block == b)
+        R[np.ix_(ia, ib)] = rng.normal(size=(len(ia), len(ib)))
+    K = R @ R.T + nf * np.eye(nf)
+    K = np.where(np.abs(K) > 0, K, 0.0)
+    B = np.zeros((nf, n_border))
+    for g in range(n_border):
+        B[rng.choice(nf, nf // 2, replace=False), g] = rng.normal(size=nf // 2)
+    C = -np.diag(rng.uniform(0.1, 1.0, n_border))
+    A = np.block([[K, B], [B.T, C]])
+    g = np.arange(n_border)
+    blk = np.r_[block, n_nodes + g // 3]
+    cmp = np.r_[comp, g % 3]
+    return sp.csc_matrix(A), blk, cmp, n_nodes
+
+
+@pytest.mark.parametrize("n_border", [0, 1, 2, 4])
+@pytest.mark.parametrize("fmt", ["csc", "csr"])
+def test_block_ldl_matches_a_dense_solve(n_border, fmt):
+    rng = np.random.default_rng(10 + n_border)
+    A, blk, cmp, nb = _block_system(rng, n_border=n_border)
+    s = LinearSolverBlockLDL()
+    s.set_blocks(blk, cmp, nb)
+    b = rng.normal(size=A.shape[0])
+    x = s.solve(A.asformat(fmt), b)
+    assert np.allclose(x, np.linalg.solve(A.toarray(), b), rtol=1e-10, atol=1e-13)
+    assert s.n_fallback == 0 and s.n_analyse == 1
+    # residual at round-off, as the scalar LDL (each pivot block by substitution)
+    assert np.linalg.norm(A @ x - b) < 1e-13 * np.linalg.norm(b) * np.abs(A).max()
+
+
+def test_block_ldl_reuses_the_analysis_and_reanalyses_a_new_pattern():
+    rng = np.random.default_rng(4)
+    A, blk, cmp, nb = _block_system(rng)
+    s = LinearSolverBlockLDL()
+    s.set_blocks(blk, cmp, nb)
+    b = rng.normal(size=A.shape[0])
+    s.solve(A, b)
+    A2 = A.copy()
+    A2.data = A2.data * (1.0 + 0.05 * rng.random(A2.nnz))
+    A2 = ((A2 + A2.T) * 0.5).tocsc()
+    x2 = s.solve(A2, b)
+    assert np.allclose(x2, np.linalg.solve(A2.toarray(), b), rtol=1e-10)
+    assert s.n_analyse == 1  # same pattern: numeric factorisation only
+    # a new coupling between two nodes not coupled before (a contact pair): analysed afresh
+    dense = A2.toarray()
+    own = np.flatnonzero(blk == 0)
+    far = next(a for a in range(1, nb) if not np.any(dense[np.ix_(own, np.flatnonzero(blk == a))]))
+    i, j = int(own[0]), int(np.flatnonzero(blk == far)[0])
+    dense[i, j] = dense[j, i] = 0.3
+    A3 = sp.csc_matrix(dense)
+    x3 = s.solve(A3, b)
+    assert np.allclose(x3, np.linalg.solve(dense, b), rtol=1e-10)
+    assert s.n_analyse == 2 and s.n_fallback == 0
+
+
+def test_block_ldl_falls_back_on_a_vanishing_pivot():
+    """A node block that is regular but has a zero leading entry (no pivoting inside the block):
+    the factorisation stops and SuperLU solves it."""
+    A = sp.csc_matrix(np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 2.0]]))
+    s = LinearSolverBlockLDL()
+    s.set_blocks(np.zeros(3, np.int64), np.arange(3), 1)
+    b = np.array([1.0, 2.0, 3.0])
+    x = s.solve(A, b)
+    assert np.allclose(x, [2.0, 1.0, 1.5]) and s.n_fallback == 1
+
+
+def test_without_blocks_it_is_the_scalar_ldl():
+    rng = np.random.default_rng(5)
+    A, _blk, _cmp, _nb = _block_system(rng)
+    b = rng.normal(size=A.shape[0])
+    s = make_linear_solver("block_ldl")
+    assert np.allclose(s.solve(A, b), np.linalg.solve(A.toarray(), b), rtol=1e-10)
+
+
+def test_dof_blocks_of_a_tied_and_clamped_mesh():
+    # nodes 0..3; node 0 clamped, node 3 tied to node 1 (shares its DOFs), node 2 with z fixed
+    free_of = np.array([-1, -1, -1, 0, 1, 2, 3, 4, -1, 0, 1, 2])
+    block, comp, nb = dof_blocks(free_of, 5, 2)
+    assert nb == 2
+    assert block.tolist() == [0, 0, 0, 1, 1, 2, 2] and comp.tolist() == [0, 1, 2, 0, 1, 0, 1]
+
+
+def test_an_inflation_run_is_the_same_with_either_ldl():
+    """A water fill through a tie release, one run per solver: the Newton paths agree (the
+    solutions differ by round-off, which may tip one convergence test) and so do the results."""
+    from seadeploy.physics.inflation.membrane.spec import InflationMembraneSpec
+    from tests.membrane.test_dynamics import _mesh, _run
+
+    runs = {}
+    for name in ("ldl", "block_ldl"):
+        spec = InflationMembraneSpec(element_size_m=0.007, linear_solver=name)
+        runs[name] = _run(_mesh(), spec=spec, t_end_s=1.5)
+    a, b = runs["ldl"], runs["block_ldl"]
+    assert abs(a.diagnostics["steps"] - b.diagnostics["steps"]) <= 2
+    assert abs(a.newton_iterations - b.newton_iterations) <= 0.02 * a.newton_iterations
+    assert len(a.tie_release_times_s) == len(b.tie_release_times_s) == 1
+    assert a.tie_release_times_s == pytest.approx(b.tie_release_times_s, abs=1e-3)
+    assert math.isclose(a.final_volume_m3, b.final_volume_m3, rel_tol=1e-5)
+    # 0.2 Pa of gauge pressure here, converged by Newton to its 1 Pa tolerance: the two agree
+    # far inside it
+    assert abs(a.final_pressure_Pa - b.final_pressure_Pa) < 0.05
+    assert b.diagnostics["linear_fallbacks"] == 0
