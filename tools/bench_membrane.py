@@ -7,9 +7,12 @@ Reports, each section selectable:
 * ``seed``: the seed tube (REFERENCE §1) filled at 3 ml/s at ~1.1k elements: wall time
   over simulated time (target < 0.3), Newton iterations, step cuts, tie releases;
 * ``explicit``: explicit central difference vs implicit BDF2 on a short pressurisation
-  of one closed chamber (same final volume), wall times.
+  of one closed chamber (same final volume), wall times;
+* ``solvers``: the Newton systems of the seed tube's folded phase (contact pairs coming and
+  going), recorded once, then solved in sequence by each linear solver: time per solve and
+  the ratio to QDLDL's, measured in one run.
 
-Usage: ``python tools/bench_membrane.py [assembly] [seed] [explicit] [--t-end 16]``.
+Usage: ``python tools/bench_membrane.py [assembly] [seed] [explicit] [solvers] [--t-end 16]``.
 Numba compilation is timed separately (first call) from the steady state.
 """
 
@@ -98,6 +101,75 @@ def bench_seed(t_end_s: float, element_size_m: float, linear_solver: str | None 
           f"penetrated faces {r.penetrated_faces}")
 
 
+def bench_solvers(element_size_m: float = 4.5e-3, t_from_s: float = 2.0, n_systems: int = 200):
+    """Record the Newton systems of the seed tube from ``t_from_s`` on, then time each solver
+    on the same sequence (its analyses included, as in a run)."""
+    from seadeploy.effects import Effect as E
+    from seadeploy.payload.tube import TubeSpec
+    from seadeploy.physics.inflation.base import InflationConditions, InflowConstant
+    from seadeploy.physics.inflation.membrane import integrators
+    from seadeploy.physics.inflation.membrane.blockldl import dof_blocks
+    from seadeploy.physics.inflation.membrane.linsolve import blas_pinned, make_linear_solver
+    from seadeploy.physics.inflation.membrane.spec import InflationMembraneSpec
+    from seadeploy.physics.inflation.membrane.tier import InflationMembrane
+
+    systems, blocks, now = [], [], [0.0]
+
+    class _Stop(Exception):
+        pass
+
+    step, matrix = integrators.ImplicitIntegrator.step, integrators.ImplicitIntegrator._matrix
+
+    def rec_step(self, st, *a):
+        now[0] = st.t_s
+        if len(systems) >= n_systems:
+            raise _Stop
+        return step(self, st, *a)
+
+    def rec_matrix(self):
+        A = matrix(self)
+        if now[0] >= t_from_s and len(systems) < n_systems:
+            pat = self.topo.pattern
+            systems.append(A.copy())
+            blocks.append(dof_blocks(pat.free_of, pat.n_free, pat.n_border))
+        return A
+
+    integrators.ImplicitIntegrator.step, integrators.ImplicitIntegrator._matrix = rec_step, rec_matrix
+    try:
+        effects = frozenset({E.WRINKLING, E.GRAVITY, E.BUOYANCY, E.DRAG, E.ADDED_MASS, E.CONTACT})
+        InflationMembrane(InflationMembraneSpec(element_size_m=element_size_m)).simulate(
+            TubeSpec(), InflationConditions(), InflowConstant(3e-6), effects=effects,
+            t_end_s=t_from_s + 5.0)
+    except _Stop:
+        pass
+    finally:
+        integrators.ImplicitIntegrator.step, integrators.ImplicitIntegrator._matrix = step, matrix
+    patterns = len({(A.nnz, A.indices.tobytes()) for A in systems})
+    print(f"# linear solvers on {len(systems)} Newton systems of the seed tube from t = {t_from_s} s "
+          f"({systems[0].shape[0]} unknowns, {patterns} patterns), element {element_size_m} m")
+    rng = np.random.default_rng(0)
+    rhs = [rng.normal(size=A.shape[0]) for A in systems]
+    rows = []
+    with blas_pinned(1):
+        for name in ("ldl", "block_ldl", "superlu"):
+            for _ in range(2):  # the first pass compiles / loads the kernels
+                solver = make_linear_solver(name)
+                t0 = time.perf_counter()
+                for A, b, blk in zip(systems, rhs, blocks):
+                    if hasattr(solver, "set_blocks") and (
+                            solver._block is None or len(solver._block) != A.shape[0]):
+                        solver.set_blocks(*blk)
+                    x = solver.solve(A, b)
+                wall = time.perf_counter() - t0
+            res = float(np.linalg.norm(systems[-1] @ x - rhs[-1]) / np.linalg.norm(rhs[-1]))
+            rows.append((name, wall, solver))
+            print(f"{name:10s} {wall / len(systems) * 1e3:7.3f} ms per solve, analyses "
+                  f"{getattr(solver, 'n_analyse', len(systems)):4d}, fallbacks "
+                  f"{getattr(solver, 'n_fallback', 0)}, last residual {res:.1e}")
+    ref = rows[0][1]
+    print("ratio to ldl: " + ", ".join(f"{n} {w / ref:.2f}" for n, w, _ in rows))
+
+
 def bench_explicit(t_end_s: float = 0.02):
     from seadeploy.effects import Effect as E
     from seadeploy.payload.tube import FilmSpec
@@ -148,6 +220,8 @@ def main():
         bench_explicit()
     if "seed" in a.sections:
         bench_seed(a.t_end, a.element_size, a.linear_solver)
+    if "solvers" in a.sections:
+        bench_solvers(a.element_size)
 
 
 if __name__ == "__main__":
