@@ -130,3 +130,25 @@ def test_an_inflation_run_is_the_same_with_either_ldl():
     # far inside it
     assert abs(a.final_pressure_Pa - b.final_pressure_Pa) < 0.05
     assert b.diagnostics["linear_fallbacks"] == 0
+
+
+def test_block_ldl_sums_duplicate_entries():
+    rng = np.random.default_rng(6)
+    A, blk, cmp, nb = _block_system(rng, n_nodes=15)
+    A.sort_indices()
+    counts = np.diff(A.indptr)
+    cols = np.repeat(np.arange(A.shape[1]), counts)
+    order = np.argsort(np.r_[cols, cols], kind="stable")
+    D = sp.csc_matrix((np.r_[0.5 * A.data, 0.5 * A.data][order], np.r_[A.indices, A.indices][order],
+                       np.r_[0, np.cumsum(2 * counts)]), shape=A.shape)
+    assert not D.has_canonical_format
+    s = LinearSolverBlockLDL()
+    s.set_blocks(blk, cmp, nb)
+    b = rng.normal(size=A.shape[0])
+    assert np.allclose(s.solve(D, b), np.linalg.solve(A.toarray(), b), rtol=1e-10)
+    assert s.n_fallback == 0
+
+
+def test_block_ldl_refuses_two_unknowns_in_one_slot():
+    with pytest.raises(ValueError, match="same block and component"):
+        LinearSolverBlockLDL().set_blocks(np.array([0, 0]), np.array([1, 1]), 1)

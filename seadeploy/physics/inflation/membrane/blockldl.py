@@ -199,10 +199,11 @@ def _solve(n, Lp, Li, Lx, Dinv, x):
 
 @njit(cache=True)
 def _scatter(Ax, data, src, slot, ca, cb, pad_slot, pad_c):
-    """The stored entries into the upper block array; a unit diagonal where no unknown is."""
+    """The stored entries into the upper block array (duplicates add up); a unit diagonal
+    where no unknown is."""
     Ax[:] = 0.0
     for e in range(src.shape[0]):
-        Ax[slot[e], ca[e], cb[e]] = data[src[e]]
+        Ax[slot[e], ca[e], cb[e]] += data[src[e]]
     for k in range(pad_slot.shape[0]):
         Ax[pad_slot[k], pad_c[k], pad_c[k]] = 1.0
 
@@ -313,7 +314,7 @@ class LinearSolverBlockLDL:
         self.time_s = 0.0
         self._block = None
         self._src = None
-        self._keys = None
+        self._analysed = False
         self._iperm = None
         self.n_order = 0
 
@@ -323,13 +324,15 @@ class LinearSolverBlockLDL:
         self._block = np.asarray(block, np.int64)
         self._comp = np.asarray(comp, np.int64)
         self._nbt = int(self._block.max()) + 1 if len(self._block) else 0
+        if len(np.unique(self._block * 3 + self._comp)) != len(self._block):
+            raise ValueError("two unknowns given the same block and component")
         self._n_node = int(n_node_blocks)
         order = np.argsort(self._block, kind="stable")
         self._cols = order.astype(np.int64)
         self._col_ptr = np.zeros(self._nbt + 1, np.int64)
         np.cumsum(np.bincount(self._block, minlength=self._nbt), out=self._col_ptr[1:])
         self._src = None
-        self._keys = None
+        self._analysed = False
         self._iperm = None
 
     # analysis ---------------------------------------------------------------------------
@@ -393,18 +396,18 @@ class LinearSolverBlockLDL:
     def _map(self, A):
         """Where each stored entry of ``A`` goes in the block array (a new analysis when the
         block pattern leaves the analysed one); cached on ``A``'s index arrays."""
-        src = (A.indptr, A.indices)
+        src = (A.format, A.indptr, A.indices)
         c = self._src
-        if c is not None and ((c[0] is src[0] and c[1] is src[1]) or (
-                len(c[0]) == len(src[0]) and len(c[1]) == len(src[1])
-                and np.array_equal(c[0], src[0]) and np.array_equal(c[1], src[1]))):
+        if c is not None and c[0] == src[0] and ((c[1] is src[1] and c[2] is src[2]) or (
+                len(c[1]) == len(src[1]) and len(c[2]) == len(src[2])
+                and np.array_equal(c[1], src[1]) and np.array_equal(c[2], src[2]))):
             return
         # a CSR matrix's arrays read as CSC are its transpose: the same block pattern here
         ptr, idx = _block_pattern(A.indptr, A.indices, self._block, self._nbt, self._col_ptr,
                                   self._cols)
-        if self._keys is None or not _within(ptr, idx, *self._bpat):
+        if not self._analysed or not _within(ptr, idx, *self._bpat):
             self._analyse(ptr, idx)
-            self._keys = True
+            self._analysed = True
         self._emap = _entry_map(A.indptr, A.indices, self._pos, self._comp, self._Ap, self._Ai,
                                 A.format == "csr")
         self._src = src
