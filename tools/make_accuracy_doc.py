@@ -120,12 +120,13 @@ def _reading(study, scene) -> list[str]:
                 "- Self-penetration at the end of the run (faces whose outer side lies inside the tube, "
                 "`inflation.penetrated_faces`): " + ", ".join(f"{lab}: {n}" for lab, n in pen)
                 + ". Film folded through film where no contact guards it (the penalty contact's node-to-face "
-                "pairs; the barrier's one-patch pairs at the clamped inlet); penetrated layers can lock each "
-                "other folded (README, Inflation).")
+                "pairs; with the barrier, a chamber's own two sheets within 1.5 elements of one rest point); "
+                "penetrated layers can lock each other folded (README, Inflation).")
         else:
             out.append("- Self-penetration (faces whose outer side lies inside the tube, "
-                       "`inflation.penetrated_faces`, by winding number): none in any rung; the barrier "
-                       "contact keeps film from passing through film.")
+                       "`inflation.penetrated_faces`, by winding number): none in any rung. The barrier "
+                       "guards every pair but a chamber's own two sheets within 1.5 elements of one rest "
+                       "point, where a sheet can fold through its partner (README, Inflation).")
         w = [r.wall_s for r in mem]
         out.append(f"- Cost: membrane rungs take {min(w):.0f}-{max(w):.0f} s of wall time against "
                    f"{max(r.wall_s for r in lumped) * 1e3:.1f} ms for the lumped tier.")
