@@ -155,10 +155,11 @@ def bench_solvers(element_size_m: float = 4.5e-3, t_from_s: float = 2.0, n_syste
             for _ in range(2):  # the first pass compiles / loads the kernels
                 solver = make_linear_solver(name)
                 t0 = time.perf_counter()
+                n_set = -1
                 for A, b, blk in zip(systems, rhs, blocks):
-                    if hasattr(solver, "set_blocks") and (
-                            solver._block is None or len(solver._block) != A.shape[0]):
+                    if hasattr(solver, "set_blocks") and n_set != A.shape[0]:  # a new topology
                         solver.set_blocks(*blk)
+                        n_set = A.shape[0]
                     x = solver.solve(A, b)
                 wall = time.perf_counter() - t0
             res = float(np.linalg.norm(systems[-1] @ x - rhs[-1]) / np.linalg.norm(rhs[-1]))

@@ -17,7 +17,7 @@ import scipy.sparse as sp
 from numba import njit
 
 __all__ = ["Pattern", "build_pattern", "scatter_elements", "scatter_diag", "gather_free",
-           "scatter_node_blocks", "scatter_coupling_blocks", "union_pattern"]
+           "scatter_node_blocks", "scatter_coupling_blocks", "union_pattern", "lower_bound"]
 
 
 @dataclass
@@ -193,6 +193,19 @@ def gather_free(gnode, free_of, out):
 
 
 @njit(cache=True)
+def lower_bound(a, lo, hi, v):
+    """First position in the sorted ``a[lo:hi + 1]`` whose value is not below ``v`` (``hi`` when
+    every value is below: callers look up values known to be present)."""
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if a[mid] < v:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@njit(cache=True)
 def union_pattern(indptr, indices, rows, cols):
     """CSC union of a sorted pattern ``(indptr, indices)`` and the entries ``(rows, cols)``
     (any order, repeats allowed). Returns the union's ``indptr`` and ``indices`` (each
@@ -232,13 +245,5 @@ def union_pattern(indptr, indices, rows, cols):
         out_ptr[j + 1] = q
     pos_new = np.empty(E, np.int64)
     for e in range(E):
-        lo, hi = out_ptr[cols[e]], out_ptr[cols[e] + 1] - 1
-        r = rows[e]
-        while lo < hi:
-            mid = (lo + hi) // 2
-            if out_idx[mid] < r:
-                lo = mid + 1
-            else:
-                hi = mid
-        pos_new[e] = lo
+        pos_new[e] = lower_bound(out_idx, out_ptr[cols[e]], out_ptr[cols[e] + 1] - 1, rows[e])
     return out_ptr, out_idx[:q], pos_old, pos_new

@@ -27,6 +27,13 @@ import numpy as np
 import scipy.sparse as sp
 from numba import njit
 
+from seadeploy.physics.inflation.membrane.assembly import lower_bound
+from seadeploy.physics.inflation.membrane.linsolve import (
+    LinearSolverLDL,
+    LinearSolverSuperLU,
+    checked_or_fallback,
+)
+
 __all__ = ["LinearSolverBlockLDL", "dof_blocks", "REORDER_FILL"]
 
 REORDER_FILL = 1.1  # a kept ordering may factor a new pattern with this much more fill per entry
@@ -266,15 +273,8 @@ def _entry_map(indptr, indices, pos, comp, Ap, Ai, csr):
             pr, pc = pos[r], pos[c]
             if pr > pc:
                 continue
-            lo, hi = Ap[pc], Ap[pc + 1] - 1
-            while lo < hi:
-                mid = (lo + hi) // 2
-                if Ai[mid] < pr:
-                    lo = mid + 1
-                else:
-                    hi = mid
             src[q] = p
-            slot[q] = lo
+            slot[q] = lower_bound(Ai, Ap[pc], Ap[pc + 1] - 1, pr)
             ca[q] = comp[r]
             cb[q] = comp[c]
             q += 1
@@ -300,11 +300,6 @@ class LinearSolverBlockLDL:
     name = "block_ldl"
 
     def __init__(self, residual_rtol: float = 1e-9):
-        from seadeploy.physics.inflation.membrane.linsolve import (
-            LinearSolverLDL,
-            LinearSolverSuperLU,
-        )
-
         self.rtol = residual_rtol
         self.fallback = LinearSolverSuperLU("MMD_AT_PLUS_A")
         self._scalar = LinearSolverLDL(residual_rtol)
@@ -433,10 +428,4 @@ class LinearSolverBlockLDL:
             _solve(nbt, self._Lp, self._Li, self._Lx, self._Dinv, xb)
             x = xb[self._pos, self._comp]
             self.n_factor += 1
-        if x is None or not np.all(np.isfinite(x)) or (
-                np.linalg.norm(A @ x - b) > self.rtol * max(np.linalg.norm(b), 1e-300)):
-            self.n_fallback += 1
-            self.time_s += time.perf_counter() - t0
-            return self.fallback.solve(A, b)
-        self.time_s += time.perf_counter() - t0
-        return x
+        return checked_or_fallback(self, A, b, x, t0)

@@ -291,7 +291,7 @@ class ImplicitIntegrator:
         data[self._pos_base] = self.data
         for (nodes, w, nrm, k), block_of in zip(self.coupling, self._block_of):
             kk = np.ascontiguousarray(np.broadcast_to(np.asarray(k, float), (len(nodes),)))
-            scatter_coupling_blocks(data, block_of, self._blockpos_step,
+            scatter_coupling_blocks(data, block_of, self._blockpos,
                                     np.ascontiguousarray(w, dtype=float),
                                     np.ascontiguousarray(nrm, dtype=float), kk)
         return A
@@ -321,7 +321,6 @@ class ImplicitIntegrator:
             self._build_pattern(uk)
             pos = np.searchsorted(self._uk, nk)
         # pair p's node pair (a, b) is block block_of[p, 4 a + b] of the union's ``_blockpos``
-        self._blockpos_step = self._blockpos
         block_of = pos.reshape(P, 16)
         self._block_of = []
         o = 0

@@ -23,7 +23,7 @@ import scipy.sparse.linalg as spla
 from threadpoolctl import threadpool_limits
 
 __all__ = ["LinearSolverLDL", "LinearSolverSuperLU", "LinearSolverSpsolve", "make_linear_solver",
-           "blas_pinned"]
+           "blas_pinned", "checked_or_fallback"]
 
 
 def blas_pinned(threads: int = 1):
@@ -73,6 +73,18 @@ class LinearSolverSpsolve:
         self.n_factor += 1
         self.time_s += time.perf_counter() - t0
         return x
+
+
+def checked_or_fallback(solver, A, b, x, t0):
+    """``x`` when it solves ``A x = b`` to ``solver.rtol`` (finite, residual at round-off), else
+    ``solver.fallback``'s solve (counted in ``n_fallback``); adds the time since ``t0``."""
+    if x is None or not np.all(np.isfinite(x)) or (
+            np.linalg.norm(A @ x - b) > solver.rtol * max(np.linalg.norm(b), 1e-300)):
+        solver.n_fallback += 1
+        solver.time_s += time.perf_counter() - t0
+        return solver.fallback.solve(A, b)
+    solver.time_s += time.perf_counter() - t0
+    return x
 
 
 class LinearSolverLDL:
@@ -169,13 +181,7 @@ class LinearSolverLDL:
             self.n_factor += 1
         except (ValueError, RuntimeError):
             self._solver = None
-        if x is None or not np.all(np.isfinite(x)) or (
-                np.linalg.norm(A @ x - b) > self.rtol * max(np.linalg.norm(b), 1e-300)):
-            self.n_fallback += 1
-            self.time_s += time.perf_counter() - t0
-            return self.fallback.solve(A, b)
-        self.time_s += time.perf_counter() - t0
-        return x
+        return checked_or_fallback(self, A, b, x, t0)
 
 
 def make_linear_solver(name: str):
