@@ -4,6 +4,7 @@ contact on ends with no face inside another part of the film (winding number, in
 the contact code)."""
 
 import numpy as np
+import pytest
 
 from seadeploy.effects import Effect as E
 from seadeploy.physics.inflation.membrane.effects.barrier import EffectBarrierContact
@@ -151,3 +152,67 @@ def test_newton_matrix_carries_exactly_the_current_contact_pairs():
                         v[fo[nodes[q, a], i]] += w[q, a] * nrm[q, i]
             ref += k[q] * np.outer(v, v)
         assert np.allclose(A, ref, rtol=0, atol=1e-12 * np.abs(ref).max()), trial
+
+
+# the same two triangles as one patch of film (their rest positions within exclude_m): the lower
+# triangle and, over it, a flap folded up from the same rest place
+REF = X * [1.0, 1.0, 0.0]
+
+
+def _patch_effect(x_init, **kw):
+    return EffectBarrierContact(TRIS, REF, kappa_N_per_m=1.0, dhat_m=0.01, exclude_m=2.0,
+                                seabed_z_m=None, seabed_stiffness_N_per_m=0.0,
+                                node_layer=np.array([0, 0, 0, 1, 1, 1]), tri_layer=np.array([0, 1]),
+                                x_init_m=x_init, **kw)
+
+
+def _push(eff, x):
+    from seadeploy.physics.inflation.membrane.effects.base import EffectContext
+
+    eff.begin_step(x)
+    n = len(x)
+    ctx = EffectContext(x, np.zeros_like(x), 1.0, np.zeros((n, 3)), np.zeros((n, 3, 3)),
+                        np.zeros(n, bool), np.zeros((n, 3)))
+    eff.forces(ctx)
+    return -ctx.g[3:, 2].sum()
+
+
+def test_one_patch_folded_over_itself_cannot_pass_through_itself():
+    """Pairs of one patch skip contact in the rest state's neighbourhood. Where the initial state
+    holds them apart (here the flap's edge 0.1 above, beyond 2 dhat) they are guarded as any
+    other pair: the step through the triangle is stopped short (without the initial state it is
+    not), and the barrier pushes within dhat."""
+    dx = np.zeros_like(X)
+    dx[3:, 2] = -0.4
+    blind = _patch_effect(None)
+    blind.begin_step(X)
+    assert blind.max_step(X, dx) == 1.0
+    eff = _patch_effect(X)
+    eff.begin_step(X)
+    assert 0.85 * 0.25 < eff.max_step(X, dx) < 0.25
+    x = X.copy()
+    x[3:, 2] -= 0.095
+    assert _push(eff, x) > 0.0 and _push(blind, x) == 0.0
+
+
+def test_a_thin_chamber_s_sheets_are_guarded_within_half_their_initial_gap():
+    """Two sheets of one patch that start 4 mm apart (below 2 dhat = 20 mm): unguarded by default;
+    with ``guard_thin`` the pair acts within half its initial gap (2 mm) at kappa dhat / 2 mm, so
+    at half that reach it pushes exactly as a full pair does at half of dhat."""
+    x_thin = X.copy()
+    x_thin[3:, 2] -= 0.096  # the flap's edge 4 mm above the triangle
+    x = X.copy()
+    x[3:, 2] -= 0.099  # 1 mm: half of the guarded reach
+    assert _push(_patch_effect(x_thin), x) == 0.0
+    thin = _patch_effect(x_thin, guard_thin=True)
+    dx = np.zeros_like(X)
+    dx[3:, 2] = -0.4
+    thin.begin_step(x_thin)
+    assert 0.0 < thin.max_step(x_thin, dx) < 0.01  # stopped within its 4 mm
+    x_out = X.copy()
+    x_out[3:, 2] -= 0.0975  # 2.5 mm: beyond the guarded reach
+    assert _push(thin, x_out) == 0.0
+    full = _patch_effect(X)
+    x_half = X.copy()
+    x_half[3:, 2] -= 0.095  # 5 mm: half of dhat
+    assert _push(thin, x) == pytest.approx(_push(full, x_half), rel=1e-9) and _push(thin, x) > 0.0

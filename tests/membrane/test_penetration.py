@@ -29,3 +29,28 @@ def test_apart_spheres_do_not_penetrate():
     x = np.vstack([m.x0_m, m.x0_m + [2.5, 0.0, 0.0]])
     tris = np.vstack([m.triangles, m.triangles + len(m.x0_m)])
     assert penetrated_faces(x, tris) == 0
+
+
+def test_a_sheet_pushed_through_its_partner_is_counted():
+    """A pillow whose top sheet is pushed, over a central square, below its bottom sheet: the
+    region between the two is inside out (winding number -1), so both sheets' faces over the
+    square are counted (a count of faces above 1/2 alone would see none), the faces of the steep
+    rim of the square at most, and none elsewhere."""
+    from seadeploy.physics.inflation.membrane.mesh import mesh_pillow
+
+    n = 16
+    m = mesh_pillow(1.0, n, bulge_m=0.05)
+    x = m.x0_m.copy()
+    tris = m.triangles
+    n_top = len(tris) // 2
+    top = np.unique(tris[:n_top])
+    top = top[x[top, 2] > 0.0]  # the interior of the top sheet (the seam sits at z = 0)
+    dip = top[(np.abs(x[top, 0]) < 0.26) & (np.abs(x[top, 1]) < 0.26)]
+    x[dip, 2] = -2.0 * x[dip, 2] - 0.01  # below the bottom sheet (at minus the same bump)
+    moved = np.isin(tris[:n_top], dip)
+    inside = int(np.all(moved, axis=1).sum())
+    rim = int(np.any(moved, axis=1).sum()) - inside
+    assert inside == 2 * 8 * 8 and penetrated_faces(m.x0_m, tris) == 0  # 9 x 9 nodes moved
+    count = penetrated_faces(x, tris)
+    # each top face over the square and the bottom face beneath it; the rim's faces either way
+    assert 2 * inside <= count <= 2 * (inside + rim)

@@ -4,8 +4,11 @@ A film that has passed through itself (a layer pushed through another, a fold en
 hold a folded shape that no free, pressurised tube would: the layers lock into each other. For
 the closed, outward-oriented surface of a structure, the generalised winding number of a point
 (Jacobson et al. 2013, the solid angle of every triangle summed, over 4 pi) is 1 inside and 0
-outside. Each face is probed a small distance off its outer side: a probe with winding number
-above 1/2 lies inside the body, so that face has gone through another part of the film.
+outside. Each face is probed a small distance off its outer side, where the winding number
+must be 0. Above 1/2 the probe lies inside the body (the face has gone through another part
+of the film: two layers overlap there, w = 2 between them); below -1/2 it lies in a region
+turned inside out (a sheet pushed through its partner sheet: w = -1 between them). Either
+way that face has gone through film.
 """
 
 from __future__ import annotations
@@ -48,8 +51,9 @@ def _winding_numbers(x, tris, probes):
 
 def penetrated_faces(x: np.ndarray, tris: np.ndarray, *, offset_m: float | None = None) -> int | None:
     """Number of faces of the closed, outward-oriented surface ``(x, tris)`` whose outer side
-    lies inside the body (probed ``offset_m`` off each centroid, default 1e-3 of the mean edge);
-    None when the mesh has more than :data:`MAX_TRIANGLES` faces."""
+    lies inside the body or inside out (winding number off 0 by more than 1/2, probed
+    ``offset_m`` off each centroid, default 1e-3 of the mean edge); None when the mesh has more
+    than :data:`MAX_TRIANGLES` faces."""
     tris = np.asarray(tris, np.int64)
     if len(tris) > MAX_TRIANGLES:
         return None
@@ -64,4 +68,4 @@ def penetrated_faces(x: np.ndarray, tris: np.ndarray, *, offset_m: float | None 
         offset_m = 1e-3 * float(np.mean(np.linalg.norm(e1, axis=1)))
     probes = x[tris].mean(axis=1) + offset_m * nrm
     w = _winding_numbers(x, tris, probes[ok])
-    return int(np.count_nonzero(w > 0.5))
+    return int(np.count_nonzero(np.abs(w) > 0.5))

@@ -125,12 +125,14 @@ def build_effects(names: frozenset, model, cond: InflationConditions, spec: Infl
         if spec.contact_model == "barrier" and spec.integrator != "explicit":
             kappa = (spec.contact_barrier_pressure_Pa * float(np.mean(model.node_area_m2))
                      / spec.contact_thickness_m)
-            # every part of the film contacts every other (a chamber's own sheets included) but
-            # the same patch: pairs closer than 1.5 elements in the flat rest state are skipped
+            # every part of the film contacts every other (a chamber's own sheets included); pairs
+            # closer than 1.5 elements in the flat rest state (one patch, or the two sheets over
+            # one rest point) only where they start apart (see the effect)
             out.append(EffectBarrierContact(mesh.triangles, mesh.rest_m, kappa_N_per_m=kappa,
                                             dhat_m=spec.contact_thickness_m,
                                             exclude_m=1.5 * mesh.element_size_m, seabed_z_m=z_bed,
-                                            seabed_stiffness_N_per_m=k))
+                                            seabed_stiffness_N_per_m=k, x_init_m=mesh.x0_m,
+                                            guard_thin=spec.contact_guard_sheets))
         else:
             ref = mesh.contact_ref_m if mesh.contact_ref_m is not None else mesh.rest_m
             out.append(EffectContact(mesh.triangles, ref, stiffness_N_per_m=k,

@@ -58,6 +58,13 @@ class InflationMembraneSpec(FrozenSpec):
                            "penalty contact and the seabed) (-)")
     contact_thickness_m: PositiveFloat = Field(
         1.0e-4, description="contact thickness: gap below which layers repel (m)")
+    contact_guard_sheets: bool = Field(
+        False, description="barrier: also keep the two sheets of a chamber from crossing where "
+                           "they start closer than two contact thicknesses (the thin folded "
+                           "chambers), each pair within half its initial gap. Without it those "
+                           "sheets can cross while folded (penetrated_faces counts it) and "
+                           "uncross as the chamber fills; with it the folded phase takes ~1.6x "
+                           "the Newton iterations")
     layer_gap_m: PositiveFloat = Field(1.0e-3, description="Z-fold layer spacing in the packed state (m)")
     lens_m: PositiveFloat = Field(
         2.0e-4, description="initial opening between the two sheets of each chamber (m)")

@@ -9,6 +9,13 @@ each other too, except where they are one patch) whose distance ``d`` is below
 
     b(d) = -kappa (d - dhat)^2 ln(d / dhat)        (0 < d < dhat; zero beyond)
 
+Pairs of one patch are guarded too where the initial state holds them apart (given
+``x_init_m``): those at least ``2 dhat`` apart (a sheet's neighbours, the layers on
+either side of a fold: else a crumple can fold film through its own patch) within
+dhat, and on request (``guard_thin``) those closer (the two sheets of a thin chamber)
+each within half its initial distance ``d0``, at ``kappa dhat / (d0 / 2)`` (the same
+push at the same share of its reach).
+
 which is C2 at ``dhat`` and grows without bound as ``d -> 0``. Its gradient uses
 the exact closest points (:mod:`..proximity`); its tangent is the Gauss-Newton
 part ``b''(d) v v^T`` (``v = w (x) n``), positive semi-definite (the dropped term
@@ -47,6 +54,10 @@ from seadeploy.physics.inflation.membrane.proximity import (
 
 __all__ = ["EffectBarrierContact", "barrier", "barrier_kernel"]
 
+PATCH = 2  # _admissible: a pair of one patch in the reference state
+PATCH_FRACTION = 0.5  # a guarded patch pair acts within this share of its initial distance
+THIN_FLOOR = 1e-3  # thin guard: pairs at least this share of dhat apart at the start
+
 
 @njit(cache=True)
 def barrier(d, dhat, kappa):
@@ -80,11 +91,14 @@ def _boxes(x, elems, dx, pad, lo, hi):
 
 @njit(cache=True)
 def _admissible(kind, a, b, tris, edges, node_layer, tri_layer, edge_layer, ref, ex2, nodes):
-    """Whether primitive a (node or edge) and b (triangle or edge) may touch; fills nodes."""
+    """Whether primitive a (node or edge) and b (triangle or edge) may touch (fills nodes):
+    0 never (a shared node, one layer), 1 yes, :data:`PATCH` only if guarded (closer than
+    ``sqrt(ex2)`` in the reference state: one patch of film, or the two sheets of a chamber at
+    one rest point)."""
     if kind == PT:
         t0, t1, t2 = tris[b, 0], tris[b, 1], tris[b, 2]
         if a == t0 or a == t1 or a == t2 or node_layer[a] == tri_layer[b]:
-            return False
+            return 0
         r = 0.0
         for i in range(3):
             r += (ref[a, i] - (ref[t0, i] + ref[t1, i] + ref[t2, i]) / 3.0) ** 2
@@ -95,10 +109,10 @@ def _admissible(kind, a, b, tris, edges, node_layer, tri_layer, edge_layer, ref,
     else:
         a0, a1, b0, b1 = edges[a, 0], edges[a, 1], edges[b, 0], edges[b, 1]
         if a0 == b0 or a0 == b1 or a1 == b0 or a1 == b1:
-            return False
+            return 0
         la0, la1, lb0, lb1 = edge_layer[a, 0], edge_layer[a, 1], edge_layer[b, 0], edge_layer[b, 1]
         if la0 == lb0 or la0 == lb1 or la1 == lb0 or la1 == lb1:
-            return False
+            return 0
         r = 0.0
         for i in range(3):
             r += (0.5 * (ref[a0, i] + ref[a1, i]) - 0.5 * (ref[b0, i] + ref[b1, i])) ** 2
@@ -106,33 +120,50 @@ def _admissible(kind, a, b, tris, edges, node_layer, tri_layer, edge_layer, ref,
         nodes[1] = a1
         nodes[2] = b0
         nodes[3] = b1
-    return r >= ex2
+    return 1 if r >= ex2 else PATCH
+
+
+@njit(cache=True)
+def _pair_key(kind, a, b, n_tri, n_edge, n_nodes):
+    return a * n_tri + b if kind == PT else n_nodes * n_tri + a * n_edge + b
 
 
 @njit(cache=True)
 def _select(raw, n_raw, kind, x, tris, edges, node_layer, tri_layer, edge_layer, ref, ex2, reach,
-            out_nodes, out_kind, out_key, out_d, n0, n_tri, n_edge, n_nodes):
-    """Admissible raw broad-phase pairs within ``reach`` (no distance test if reach < 0),
-    appended from row ``n0`` (counted beyond capacity). Returns the new count."""
+            patch_keys, patches_only, out_nodes, out_kind, out_key, out_d, n0, n_tri, n_edge, n_nodes):
+    """Admissible raw broad-phase pairs within ``reach`` (no distance test if reach < 0), those
+    of one patch only if their key is in ``patch_keys`` (sorted), appended from row ``n0``
+    (counted beyond capacity), with their distances at x. ``patches_only``: every pair of one
+    patch instead, and no other. Returns the new count."""
     nodes = np.empty(4, np.int64)
     w = np.empty(4)
     nrm = np.empty(3)
     X = np.empty((4, 3))
     n = n0
     cap = out_nodes.shape[0]
+    n_patch = patch_keys.shape[0]
     for q in range(n_raw):
         a, b = raw[q, 0], raw[q, 1]
-        if not _admissible(kind, a, b, tris, edges, node_layer, tri_layer, edge_layer, ref, ex2,
-                           nodes):
+        code = _admissible(kind, a, b, tris, edges, node_layer, tri_layer, edge_layer, ref, ex2,
+                           nodes)
+        if code == 0:
             continue
-        d = pair_geometry(x, nodes, kind, w, nrm, X) if reach >= 0.0 else 0.0
+        key = _pair_key(kind, a, b, n_tri, n_edge, n_nodes)
+        if patches_only:
+            if code != PATCH:
+                continue
+        elif code == PATCH:
+            i = np.searchsorted(patch_keys, key)
+            if i >= n_patch or patch_keys[i] != key:
+                continue
+        d = pair_geometry(x, nodes, kind, w, nrm, X) if reach >= 0.0 or patches_only else 0.0
         if d >= reach >= 0.0:
             continue
         if n < cap:
             out_d[n] = d
             out_nodes[n] = nodes
             out_kind[n] = kind
-            out_key[n] = a * n_tri + b if kind == PT else n_nodes * n_tri + a * n_edge + b
+            out_key[n] = key
         n += 1
     return n
 
@@ -161,14 +192,16 @@ def _distance_bound(move, d_ref, nodes):
 
 
 @njit(cache=True)
-def barrier_kernel(x, nodes, kinds, dhat, kappa, g, w_out, n_out, k_out, move, move_max, d_ref):
-    """Barrier of every pair: adds its gradient to ``g``, writes weights, unit separation and
-    the Gauss-Newton stiffness ``b''`` (zero beyond dhat). Returns (energy, smallest distance
-    evaluated); the energy is infinite if a pair touches. A pair that was ``d_ref`` apart at a
-    reference state and cannot have come within dhat since (:func:`_distance_bound`, nodes
-    moved ``move``, at most ``move_max``) carries nothing and is not evaluated (``k_out`` 0).
-    The pairs come in ascending ``d_ref``: past the first that no move can bring within dhat,
-    none can."""
+def barrier_kernel(x, nodes, kinds, dhats, dhat, kappa, g, w_out, n_out, k_out, move, move_max,
+                   d_ref):
+    """Barrier of every pair, pair q acting within ``dhats[q]`` (<= ``dhat``) at the stiffness
+    ``kappa dhat / dhats[q]`` (the same push at the same fraction of its reach): adds its
+    gradient to ``g``, writes weights, unit separation and the Gauss-Newton stiffness ``b''``
+    (zero beyond its reach). Returns (energy, smallest distance evaluated); the energy is
+    infinite if a pair touches. A pair that was ``d_ref`` apart at a reference state and cannot
+    have come within its reach since (:func:`_distance_bound`, nodes moved ``move``, at most
+    ``move_max``) carries nothing and is not evaluated (``k_out`` 0). The pairs come in
+    ascending ``d_ref``: past the first that no move can bring within dhat, none can."""
     energy = 0.0
     dmin = math.inf
     w = np.empty(4)
@@ -180,18 +213,19 @@ def barrier_kernel(x, nodes, kinds, dhat, kappa, g, w_out, n_out, k_out, move, m
             for r in range(q, n):
                 k_out[r] = 0.0
             break
-        if _distance_bound(move, d_ref[q], nodes[q]) >= dhat:
+        dh = dhats[q]
+        if _distance_bound(move, d_ref[q], nodes[q]) >= dh:
             k_out[q] = 0.0
             continue
         d = pair_geometry(x, nodes[q], kinds[q], w, nrm, X)
         dmin = min(dmin, d)
-        e, de, d2e = barrier(d, dhat, kappa)
+        e, de, d2e = barrier(d, dh, kappa * (dhat / dh))
         for a in range(4):
             w_out[q, a] = w[a]
         for i in range(3):
             n_out[q, i] = nrm[i]
-        k_out[q] = d2e if d < dhat else 0.0
-        if d >= dhat:
+        k_out[q] = d2e if d < dh else 0.0
+        if d >= dh:
             continue
         energy += e
         for a in range(4):
@@ -286,7 +320,8 @@ class EffectBarrierContact(MembraneEffect):
 
     def __init__(self, triangles, ref_m, *, kappa_N_per_m: float, dhat_m: float, exclude_m: float,
                  seabed_z_m: float | None, seabed_stiffness_N_per_m: float, node_layer=None,
-                 tri_layer=None, margin_m: float | None = None, ccd_fraction: float = 0.1):
+                 tri_layer=None, margin_m: float | None = None, ccd_fraction: float = 0.1,
+                 x_init_m=None, guard_thin: bool = False):
         self.tris = np.ascontiguousarray(triangles, np.int64)
         self.ref = np.ascontiguousarray(ref_m, float)
         n, m = len(ref_m), len(triangles)
@@ -314,11 +349,58 @@ class EffectBarrierContact(MembraneEffect):
         self.d_start = np.zeros(0)
         self._keys_sorted = np.zeros(0, np.int64)
         self._move, self._step, self._zero = np.zeros(n), np.zeros(n), np.zeros((n, 3))
+        self.patch_keys, self.patch_dhat = np.zeros(0, np.int64), np.zeros(0)
+        if x_init_m is not None and exclude_m > 0.0:
+            self._guard_patches(np.ascontiguousarray(x_init_m, float), exclude_m, guard_thin)
         self._set(np.zeros((0, 4), np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64))
+
+    def _guard_patches(self, x0, exclude_m, thin):
+        """Pairs of one patch in the reference state (closer than ``exclude_m``) that are at
+        least dhat / PATCH_FRACTION apart at the initial state ``x0`` (a sheet's neighbours, the
+        layers on either side of a fold) are guarded too, within dhat: film cannot crumple or
+        fold through itself. With ``thin``, so are those closer at ``x0`` (the two sheets of a
+        thin chamber over one rest point), each within PATCH_FRACTION of its initial distance:
+        it starts inactive and stops the sheets from crossing each other; pairs closer than
+        THIN_FLOOR dhat (the sheets at a seam, a tie, the sealing end) stay unguarded."""
+        n, m, ne = len(x0), len(self.tris), len(self.edges)
+        lo_n, hi_n = np.empty((n, 3)), np.empty((n, 3))
+        lo_t, hi_t = np.empty((m, 3)), np.empty((m, 3))
+        lo_e, hi_e = np.empty((ne, 3)), np.empty((ne, 3))
+        zero = np.zeros_like(self.ref)
+        _boxes(self.ref, self.node_idx, zero, exclude_m, lo_n, hi_n)
+        _boxes(self.ref, self.tris, zero, 0.0, lo_t, hi_t)
+        _boxes(self.ref, self.edges, zero, 0.5 * exclude_m, lo_e, hi_e)
+        keys, dist = [], []
+        for kind, (alo, ahi, blo, bhi, same) in ((PT, (lo_n, hi_n, lo_t, hi_t, False)),
+                                                  (EE, (lo_e, hi_e, lo_e, hi_e, True))):
+            while True:
+                n_raw = box_pairs(alo, ahi, blo, bhi, same, self._raw)
+                if n_raw <= len(self._raw):
+                    break
+                self._raw = np.zeros((2 * n_raw, 2), np.int64)
+            cap = max(n_raw, 1)
+            out_nodes, out_kind = np.empty((cap, 4), np.int64), np.empty(cap, np.int64)
+            out_key, out_d = np.empty(cap, np.int64), np.empty(cap)
+            cnt = _select(self._raw, n_raw, kind, x0, self.tris, self.edges, self.node_layer,
+                          self.tri_layer, self.edge_layer, self.ref, self.ex2, -1.0,
+                          self.patch_keys, True, out_nodes, out_kind, out_key, out_d, 0, m, ne, n)
+            keys.append(out_key[:cnt])
+            dist.append(out_d[:cnt])
+        keys, dist = np.concatenate(keys), np.concatenate(dist)
+        keep = dist >= (THIN_FLOOR if thin else 1.0 / PATCH_FRACTION) * self.dhat
+        order = np.argsort(keys[keep])
+        self.patch_keys = np.ascontiguousarray(keys[keep][order])
+        self.patch_dhat = np.minimum(self.dhat, PATCH_FRACTION * dist[keep][order])
 
     def _set(self, nodes, kinds, keys):
         self.nodes, self.kinds, self.keys = nodes, kinds, keys
         nc = len(nodes)
+        self.dhats = np.full(nc, self.dhat)
+        if len(self.patch_keys) and nc:
+            pk = self.patch_keys
+            pos = np.minimum(np.searchsorted(pk, keys), len(pk) - 1)
+            hit = pk[pos] == keys
+            self.dhats[hit] = self.patch_dhat[pos[hit]]
         self.w = np.zeros((nc, 4))
         self.nrm = np.zeros((nc, 3))
         self.k = np.zeros(nc)
@@ -347,7 +429,8 @@ class EffectBarrierContact(MembraneEffect):
                         break
                     self._raw = np.zeros((2 * n_raw, 2), np.int64)
                 cnt = _select(self._raw, n_raw, kind, x, self.tris, self.edges, self.node_layer,
-                              self.tri_layer, self.edge_layer, self.ref, self.ex2, reach, out_nodes,
+                              self.tri_layer, self.edge_layer, self.ref, self.ex2, reach,
+                              self.patch_keys, False, out_nodes,
                               out_kind, out_key, out_d, cnt, len(self.tris), len(self.edges), n)
             if cnt <= cap:
                 return out_nodes[:cnt], out_kind[:cnt], out_key[:cnt], out_d[:cnt]
@@ -436,7 +519,8 @@ class EffectBarrierContact(MembraneEffect):
             self.begin_step(ctx.x)
             self.lagged = False
         move_max = node_moves(ctx.x, self.x_start, self._move)
-        e, dmin = barrier_kernel(ctx.x, self.nodes, self.kinds, self.dhat, self.kappa, ctx.g,
+        e, dmin = barrier_kernel(ctx.x, self.nodes, self.kinds, self.dhats, self.dhat, self.kappa,
+                                 ctx.g,
                                  self.w, self.nrm, self.k, self._move, move_max, self.d_start)
         self.min_distance_m = min(self.min_distance_m, dmin)
         if not math.isfinite(e):
