@@ -216,3 +216,19 @@ def test_a_thin_chamber_s_sheets_are_guarded_within_half_their_initial_gap():
     x_half = X.copy()
     x_half[3:, 2] -= 0.095  # 5 mm: half of dhat
     assert _push(thin, x) == pytest.approx(_push(full, x_half), rel=1e-9) and _push(thin, x) > 0.0
+
+
+def test_guarded_sheets_of_the_folded_chambers_do_not_cross():
+    """Three-segment Z-fold, 2 s of filling (the first tie releases, the two downstream chambers
+    stay folded, their sheets a 20 um film apart). Unguarded, those sheets cross each other
+    (faces inside out: what the case exercises); with ``contact_guard_sheets`` none does."""
+    mesh = _mesh(segments=(0.03, 0.03, 0.03), fold=True)
+    pen = {}
+    for guard in (False, True):
+        r = _run(mesh, effects=UNDERWATER | {E.CONTACT, E.GRAVITY, E.BUOYANCY}, t_end_s=2.0,
+                 spec=InflationMembraneSpec(element_size_m=ES, stop_when_deployed=False,
+                                            contact_guard_sheets=guard))
+        assert r.failure is None and len(r.tie_release_times_s) == 1
+        assert r.mass_balance_rel_error < 1e-9
+        pen[guard] = r.penetrated_faces
+    assert pen[False] > 0 and pen[True] == 0
