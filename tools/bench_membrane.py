@@ -95,7 +95,8 @@ def bench_seed(t_end_s: float, element_size_m: float, linear_solver: str | None 
     print(f"deployed {r.deployed} at {r.deploy_time_s}, ties {r.tie_release_times_s}, "
           f"failure {r.failure}")
     print(f"steps {d['steps']}, Newton {r.newton_iterations}, cuts {r.step_cuts}, "
-          f"linear solve {d['linear_solve_s']:.2f} s, mass err {r.mass_balance_rel_error:.2e}, "
+          f"linear solve {d['linear_solve_s']:.2f} s ({d['linear_analyses']} analyses, "
+          f"{d['linear_orderings']} orderings), mass err {r.mass_balance_rel_error:.2e}, "
           f"energy err {r.energy_balance_rel_error:.3g}")
     print(f"far end {r.extension_m:.4f} m from the inlet, unfolded at {r.unfolded_time_s}, "
           f"penetrated faces {r.penetrated_faces}")

@@ -130,6 +130,9 @@ def test_an_inflation_run_is_the_same_with_either_ldl():
     # far inside it
     assert abs(a.final_pressure_Pa - b.final_pressure_Pa) < 0.05
     assert b.diagnostics["linear_fallbacks"] == 0
+    # QDLDL orders at every analysis; the block solver keeps its ordering across some
+    assert a.diagnostics["linear_orderings"] == a.diagnostics["linear_analyses"]
+    assert 1 <= b.diagnostics["linear_orderings"] <= b.diagnostics["linear_analyses"]
 
 
 def test_block_ldl_sums_duplicate_entries():

@@ -394,6 +394,11 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
     result.diagnostics = {"steps": steps, "linear_solves": integ.stats.linear_solves,
                           "linear_solve_s": integ.solver.time_s,
                           "linear_analyses": getattr(integ.solver, "n_analyse", integ.solver.n_factor),
+                          # fresh fill-reducing orderings (the block solver keeps one across
+                          # patterns while the fill stays close; the others order every analysis)
+                          "linear_orderings": getattr(integ.solver, "n_order",
+                                                      getattr(integ.solver, "n_analyse",
+                                                              integ.solver.n_factor)),
                           "linear_fallbacks": getattr(integ.solver, "n_fallback", 0), "pumped_kg": pumped,
                           "leaked_kg": leaked, "initial_mass_kg": m_initial,
                           "vented_in_kg": vented_kg,
