@@ -117,16 +117,17 @@ def _reading(study, scene) -> list[str]:
         pen = [(r.label, r.penetrated_faces) for r in study.rungs if r.penetrated_faces]
         if pen:
             out.append(
-                "- Self-penetration at the end of the run (faces whose outer side lies inside the tube, "
-                "`inflation.penetrated_faces`): " + ", ".join(f"{lab}: {n}" for lab, n in pen)
-                + ". Film folded through film where no contact guards it (the penalty contact's node-to-face "
-                "pairs; with the barrier, a chamber's own two sheets within 1.5 elements of one rest point); "
-                "penetrated layers can lock each other folded (README, Inflation).")
+                "- Self-penetration at the end of the run (faces whose outer side lies inside the tube or "
+                "inside out, `inflation.penetrated_faces`): " + ", ".join(f"{lab}: {n}" for lab, n in pen)
+                + ". Film went through film where no contact guards it (the penalty contact's node-to-face "
+                "pairs; with the barrier, the two sheets of a thin folded chamber unless "
+                "`contact_guard_sheets`); penetrated layers can lock each other folded (README, Inflation).")
         else:
-            out.append("- Self-penetration (faces whose outer side lies inside the tube, "
-                       "`inflation.penetrated_faces`, by winding number): none in any rung. The barrier "
-                       "guards every pair but a chamber's own two sheets within 1.5 elements of one rest "
-                       "point, where a sheet can fold through its partner (README, Inflation).")
+            out.append("- Self-penetration (faces whose outer side lies inside the tube or inside out, "
+                       "`inflation.penetrated_faces`, by winding number): none in any rung at the end. "
+                       "The barrier guards every pair but the two sheets of a thin folded chamber, which "
+                       "can cross each other while folded and uncross as it fills (guarded with "
+                       "`contact_guard_sheets`, README, Inflation).")
         w = [r.wall_s for r in mem]
         out.append(f"- Cost: membrane rungs take {min(w):.0f}-{max(w):.0f} s of wall time against "
                    f"{max(r.wall_s for r in lumped) * 1e3:.1f} ms for the lumped tier.")
