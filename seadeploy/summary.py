@@ -18,10 +18,11 @@ def _warn_penetration(c: Console, inflations: list[dict]) -> None:
     bad = [n for n in pen if n]
     if bad:
         c.print(f"[yellow]warning[/yellow]: {len(bad)} inflation(s) ended with film through film "
-                f"(penetrated_faces up to {max(bad)}, by winding number): film folded through film where no "
-                "contact guards it (contact not named; the penalty contact's node-to-face pairs; the barrier "
-                "contact's one-patch pairs, at the clamped inlet); penetrated layers can hold each other "
-                "folded, so compare extension_m with the tube's length (README, Inflation)")
+                f"(penetrated_faces up to {max(bad)}, by winding number): film went through film where no "
+                "contact guards it (contact not named; the penalty contact's node-to-face pairs; with the "
+                "barrier, the two sheets of a thin chamber still folded, unless contact_guard_sheets); "
+                "penetrated layers can hold each other folded, so compare extension_m with the tube's "
+                "length (README, Inflation)")
 
 
 def print_summary(results: dict, console: Console | None = None) -> None:

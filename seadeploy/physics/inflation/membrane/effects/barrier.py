@@ -9,13 +9,6 @@ each other too, except where they are one patch) whose distance ``d`` is below
 
     b(d) = -kappa (d - dhat)^2 ln(d / dhat)        (0 < d < dhat; zero beyond)
 
-Pairs of one patch are guarded too where the initial state holds them apart (given
-``x_init_m``): those at least ``2 dhat`` apart (a sheet's neighbours, the layers on
-either side of a fold: else a crumple can fold film through its own patch) within
-dhat, and on request (``guard_thin``) those closer (the two sheets of a thin chamber)
-each within half its initial distance ``d0``, at ``kappa dhat / (d0 / 2)`` (the same
-push at the same share of its reach).
-
 which is C2 at ``dhat`` and grows without bound as ``d -> 0``. Its gradient uses
 the exact closest points (:mod:`..proximity`); its tangent is the Gauss-Newton
 part ``b''(d) v v^T`` (``v = w (x) n``), positive semi-definite (the dropped term
@@ -26,6 +19,13 @@ all pairs that the step's swept boxes bring together (additive CCD). With the
 steps kept apart and the barrier infinite at contact, no film crosses film -- the
 property the penalty contact, whose node-to-face pairs cannot see an edge passing
 through a face, does not have.
+
+Pairs of one patch are guarded too where the initial state holds them apart (given
+``x_init_m``): those at least ``2 dhat`` apart (a sheet's neighbours, the layers on
+either side of a fold: else a crumple can fold film through its own patch) within
+dhat, and on request (``guard_thin``) those closer (the two sheets of a thin chamber)
+each within half its initial distance ``d0``, at ``kappa dhat / (d0 / 2)`` (the same
+push at the same share of its reach).
 
 Pairs are tracked over a step as in the penalty contact: candidates within
 ``dhat + margin`` at the step's start (so the tangent's pattern stays fixed),
@@ -312,9 +312,10 @@ class EffectBarrierContact(MembraneEffect):
     """Layer-to-layer barrier contact (see the module docstring) and film-to-seabed penalty.
 
     ``kappa_N_per_m`` barrier stiffness, ``dhat_m`` the distance it acts within,
-    ``exclude_m`` rest distance below which pairs are skipped, ``margin_m`` how far beyond
-    ``dhat`` pairs are tracked over a step, ``ccd_fraction`` the share of its distance a pair
-    may close within one Newton step (ACCD's s)."""
+    ``exclude_m`` rest distance below which pairs are one patch (skipped, or guarded from
+    their distance at the initial state ``x_init_m``; with ``guard_thin`` the thin ones too),
+    ``margin_m`` how far beyond ``dhat`` pairs are tracked over a step, ``ccd_fraction`` the
+    share of its distance a pair may close within one Newton step (ACCD's s)."""
 
     effect = Effect.CONTACT
 
@@ -373,11 +374,7 @@ class EffectBarrierContact(MembraneEffect):
         keys, dist = [], []
         for kind, (alo, ahi, blo, bhi, same) in ((PT, (lo_n, hi_n, lo_t, hi_t, False)),
                                                   (EE, (lo_e, hi_e, lo_e, hi_e, True))):
-            while True:
-                n_raw = box_pairs(alo, ahi, blo, bhi, same, self._raw)
-                if n_raw <= len(self._raw):
-                    break
-                self._raw = np.zeros((2 * n_raw, 2), np.int64)
+            n_raw = self._raw_pairs(alo, ahi, blo, bhi, same)
             cap = max(n_raw, 1)
             out_nodes, out_kind = np.empty((cap, 4), np.int64), np.empty(cap, np.int64)
             out_key, out_d = np.empty(cap, np.int64), np.empty(cap)
@@ -405,6 +402,14 @@ class EffectBarrierContact(MembraneEffect):
         self.nrm = np.zeros((nc, 3))
         self.k = np.zeros(nc)
 
+    def _raw_pairs(self, alo, ahi, blo, bhi, same):
+        """Overlapping boxes into ``self._raw`` (grown to fit); returns their count."""
+        while True:
+            n_raw = box_pairs(alo, ahi, blo, bhi, same, self._raw)
+            if n_raw <= len(self._raw):
+                return n_raw
+            self._raw = np.zeros((2 * n_raw, 2), np.int64)
+
     def _pairs(self, x, dx, pad, reach):
         """Admissible pairs whose boxes (swept by dx, padded) overlap, within reach (if >= 0)."""
         n = len(x)
@@ -423,11 +428,7 @@ class EffectBarrierContact(MembraneEffect):
             cnt = 0
             for kind, (alo, ahi, blo, bhi, same) in ((PT, (lo_n, hi_n, lo_t, hi_t, False)),
                                                       (EE, (lo_e, hi_e, lo_e, hi_e, True))):
-                while True:
-                    n_raw = box_pairs(alo, ahi, blo, bhi, same, self._raw)
-                    if n_raw <= len(self._raw):
-                        break
-                    self._raw = np.zeros((2 * n_raw, 2), np.int64)
+                n_raw = self._raw_pairs(alo, ahi, blo, bhi, same)
                 cnt = _select(self._raw, n_raw, kind, x, self.tris, self.edges, self.node_layer,
                               self.tri_layer, self.edge_layer, self.ref, self.ex2, reach,
                               self.patch_keys, False, out_nodes,
