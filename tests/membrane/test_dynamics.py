@@ -250,6 +250,28 @@ def test_energy_balance_when_pressurising_a_closed_chamber():
     assert errs[0.01] < errs[0.05]
 
 
+def test_energy_balance_through_a_tie_release():
+    """Two chambers, the first filled until its tie lets go. At the release the film's stretch at the
+    tie pressure goes at once: the film recoils in its in-plane waves (a fraction of a millisecond
+    under the water's added mass), which the implicit step damps within it. That loss is booked
+    apart (``tie_release_dissipation_J``); it is the elastic energy the film held at the release,
+    since the merged chambers end slack, and with it the balance closes and falls with the step
+    (measured 4.5 % at 20 ms, 0.05 % at 5 ms; 95 % without the term)."""
+    mesh = _mesh(segments=(0.03, 0.03))
+    errs = {}
+    for dt_max in (0.02, 0.005):
+        spec = InflationMembraneSpec(element_size_m=ES, stop_when_deployed=False, dt_max_s=dt_max)
+        r = _run(mesh, spec=spec, t_end_s=2.0)
+        assert r.failure is None and len(r.tie_release_times_s) == 1
+        d = r.diagnostics
+        held = d["strain_energy_at_releases_J"]
+        assert held > 0.5 * d["pressure_work_J"]  # most of the work went into the stretch
+        assert d["tie_release_dissipation_J"] == pytest.approx(held, rel=0.15)
+        assert abs(d["strain_energy_J"]) < 1e-3 * held  # slack after the merge
+        errs[dt_max] = r.energy_balance_rel_error
+    assert errs[0.005] < 0.01 and errs[0.005] < errs[0.02]
+
+
 def test_results_carry_per_effect_cost():
     """The run reports the wall time spent in each effect it named, and only in those."""
     r = _run(effects=UNDERWATER | {E.CONTACT}, t_end_s=0.05)

@@ -13,7 +13,6 @@ The first chamber holds less than the round-cylinder figure pi R^2 x 5 cm = 13.1
 seamed, clamped ends pinch flat over ~1 cm (static solve: 9.5-10.2 cm^3 at 6-3 mm elements).
 """
 
-import math
 
 import pytest
 
@@ -46,4 +45,4 @@ def test_seed_tube_deploys_like_the_seed(element_size_m):
     assert abs(r.tie_release_times_s[0] / t1 - 1) < 0.10
     assert r.deployed and 13.5 <= r.deploy_time_s <= 17.6
     assert r.mass_balance_rel_error < 1e-9
-    assert math.isfinite(r.energy_balance_rel_error)
+    assert r.energy_balance_rel_error < 0.02  # with the tie releases' loss booked (0.3 % at 8 mm)

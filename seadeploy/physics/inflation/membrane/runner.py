@@ -228,6 +228,12 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
     stored0 = float(np.sum(fl.stored_energy_J(st.mass_kg, st.pressure_Pa)))
     pot0 = None
     pot = 0.0
+    # a released tie lets the film's stretch at the tie pressure go at once: the film recoils in a
+    # fraction of a millisecond (its in-plane waves, loaded by the added mass of the water),
+    # which the implicit step (milliseconds) damps within that step, as the water would within a
+    # few periods. That step's energy deficit is booked here, apart from the rest of the balance.
+    release_J = 0.0
+    strain_at_release_J = 0.0
     peak_p = float(np.max(p_g)) if p_g.size else 0.0
     next_rec = 0.0
     vol_prev = integ.volumes(x0)
@@ -267,6 +273,10 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
                 break
             continue
         steps += 1
+        if cooldown:  # the first step from a merged state (after its cuts)
+            e_before = integ.strain_energy(st.x)
+            ke_before = 0.5 * float(np.sum(node_mass[:, None] * st.v**2))
+            pot_before = pot
         pumped += float(np.sum(m_in))
         leaked -= en.get("_leak_kg", 0.0) - 0.0
         vol_new = integ.volumes(new.x)
@@ -283,6 +293,10 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
             pot0 = pot
         ke = 0.5 * float(np.sum(node_mass[:, None] * new.v**2))
         jump_ke += 0.5 * float(np.sum(node_mass[:, None] * (new.v - st.v) ** 2))
+        if cooldown:
+            d_work = float(np.sum(0.5 * (st.pressure_Pa + new.pressure_Pa) * (vol_new - vol_prev)))
+            release_J += d_work - ((integ.strain_energy(new.x) - e_before) + (ke - ke_before)
+                                   + h * en.get("_power", 0.0) + (pot - pot_before))
         st = new
         vol_prev = vol_new
         peak_p = max(peak_p, float(np.max(st.pressure_Pa)))
@@ -322,6 +336,7 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
             old_mass = st.mass_kg.copy()
             # a vented (never-filled) chamber joins holding the ambient water it enclosed
             v_old = integ.volumes(st.x)
+            strain_at_release_J += integ.strain_energy(st.x)
             for g_old in np.flatnonzero(integ.vented):
                 add = fl.rho_kgpm3 * max(float(v_old[g_old]), 0.0)
                 old_mass[g_old] += add
@@ -369,7 +384,7 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
     mass_err = abs(m_final - (m_initial + pumped + vented_kg - leaked)) / max(m_final, 1e-300)
     e_strain = integ.strain_energy(st.x)
     lhs = work_p
-    rhs = (e_strain - e_strain0) + ke + diss + (pot - (pot0 or 0.0))
+    rhs = (e_strain - e_strain0) + ke + diss + (pot - (pot0 or 0.0)) + release_J
     energy_err = abs(lhs - rhs) / max(abs(lhs), abs(rhs), 1e-300)
     # the fluid's side: pump work = work on the membrane + jets + leak + merges + compression
     stored = float(np.sum(fl.stored_energy_J(st.mass_kg, st.pressure_Pa))) - stored0
@@ -405,6 +420,8 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
                           "pressure_work_J": work_p, "strain_energy_J": e_strain - e_strain0,
                           "kinetic_energy_J": ke, "dissipated_J": diss,
                           "potential_J": pot - (pot0 or 0.0), "velocity_jump_J": jump_ke,
+                          "tie_release_dissipation_J": release_J,
+                          "strain_energy_at_releases_J": strain_at_release_J,
                           "orifice_dissipation_J": orifice_J, "pump_work_J": pump_J,
                           "leak_work_J": leak_J, "merge_dissipation_J": merge_J,
                           "fluid_stored_energy_J": stored,
