@@ -204,7 +204,8 @@ def bench_explicit(t_end_s: float = 0.02):
     ref = rows[0][1].final_volume_m3
     for name, r in rows:
         print(f"{name:28s} wall {r.wall_s:7.3f} s  volume err vs bdf2 {abs(r.final_volume_m3 / ref - 1):.2e}"
-              f"  final p {r.final_pressure_Pa:10.1f} Pa  steps {r.diagnostics['steps']}")
+              f"  final p {r.final_pressure_Pa:10.1f} Pa  steps {r.diagnostics['steps']}"
+              f"  energy err {r.energy_balance_rel_error:.1e}")
 
 
 def main():

@@ -250,6 +250,20 @@ def test_energy_balance_when_pressurising_a_closed_chamber():
     assert errs[0.01] < errs[0.05]
 
 
+def test_explicit_tier_closes_its_energy_balance():
+    """Central difference conserves energy to O(omega dt)^2 with the kinetic energy in its own
+    form (v(n-1/2) . M v(n+1/2) / 2): pressure work = strain + kinetic + drag on one chamber
+    pressurised with the film mass scaled x100 (measured 1e-4 at 4 us, 3e-4 at 2 us; the unscaled
+    film at 0.25 us 6e-4, at 0.5 us, 0.83 of the stable step, 5 %)."""
+    mesh = _mesh(segments=(0.015,))
+    for dt in (4e-6, 2e-6):
+        r = _run(mesh, t_end_s=0.01, spec=InflationMembraneSpec(
+            element_size_m=ES, stop_when_deployed=False, integrator="explicit", dt_s=dt,
+            mass_scaling=100))
+        assert r.failure is None and r.diagnostics["pressure_work_J"] > 0.0
+        assert r.energy_balance_rel_error < 1e-3
+
+
 def test_energy_balance_through_a_tie_release():
     """Two chambers, the first filled until its tie lets go. At the release the film's stretch at the
     tie pressure goes at once: the film recoils in its in-plane waves (a fraction of a millisecond

@@ -106,22 +106,39 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
     m_dof = np.bincount(node_dof, weights=mass, minlength=node_dof.max() + 1)
     p = np.zeros(topo.n_groups)
     peak = 0.0
+    # energy balance, the membrane's side: pressure work (trapezoid over each step, chamber by
+    # chamber) = strain + kinetic (of the scaled masses) + drag dissipation + potential energy
+    # (gravity, buoyancy, contact, hydrostatic). Central difference conserves energy to O(dt^2):
+    # it resolves the recoil at a tie release (which the implicit steps damp within one step)
+    work_p = diss = 0.0
+    e_strain = e_strain0 = pot = pot0 = None
+    p_prev = vol_prev = None
     while t < t_end_s - 1e-15 and steps < spec.max_steps:
         vol, origin = vols(x, topo.tri_group, topo.n_groups)
         p = np.array([fl.pressure(mass_g[k], vol[k]) for k in range(topo.n_groups)])
+        if p_prev is not None and len(p_prev) == len(p):
+            work_p += float(np.sum(0.5 * (p_prev + p) * (vol - vol_prev)))
         g[:] = 0.0
-        membrane_eval(x, tris, model.Dminv, model.area, model.thick, model.law, model.E_Pa, model.nu,
-                      model.delta, model.D, 1, g, hv, s1)
+        e_strain = membrane_eval(x, tris, model.Dminv, model.area, model.thick, model.law, model.E_Pa,
+                                 model.nu, model.delta, model.D, 1, g, hv, s1)
         group_volume_grads(x, tris, topo.tri_group, origin, -p, g)
         wu[:] = 0.0
         ctx = EffectContext(x, v, 0.0, g, blocks, active, wu)
         eff.forces(ctx)
+        pot = sum(ctx.energy.values())
+        if e_strain0 is None:
+            e_strain0, pot0 = e_strain, pot
+        diss += dt * sum(ctx.power.values())
         f = -g
         fd = np.zeros((node_dof.max() + 1, 3))
         np.add.at(fd, node_dof, f)
         a = fd[node_dof] / m_dof[node_dof][:, None]
+        v_half = v.copy()
         v += dt * a
         v[fixed] = 0.0
+        # kinetic energy at x(n): v(n-1/2) . M v(n+1/2) / 2, the form central difference conserves
+        # with the potential (|v(n+1/2)|^2 alone is off by O(omega dt)^2 in the stiff modes)
+        ke = 0.5 * float(np.sum(mass[:, None] * v_half * v))
         x += dt * v
         t += dt
         steps += 1
@@ -151,7 +168,11 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
                 new_held[k] = False
                 rel = True
                 tie_times.append(t)
+        p_prev, vol_prev = p, vol
         if rel:
+            # the merged chambers' volumes and pressures are new quantities: the work resumes
+            # from the next step's pair (one step of thousands left out)
+            p_prev = None
             old_cg = topo.chamber_group.copy()
             topo = build_topology(model, tuple(new_held), bordered=False)
             node_dof = topo.node_dof
@@ -172,6 +193,14 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
     if failure is not None:
         deployed = False
     vol, _ = vols(x, topo.tri_group, topo.n_groups)
+    # the balance at the last state whose forces were evaluated (x(n), its kinetic energy above;
+    # the drag of its last step left out with it)
+    if steps:
+        diss -= dt * sum(ctx.power.values())
+        gained = (e_strain - e_strain0) + ke + diss + (pot - pot0)
+        energy_err = abs(work_p - gained) / max(abs(work_p), abs(gained), 1e-300)
+    else:
+        energy_err, gained, ke = None, 0.0, 0.0
     m_final = float(np.sum(mass_g))
     res = InflationResult(
         model="membrane", deployed=deployed, failure=failure, deploy_time_s=deploy_t,
@@ -180,11 +209,14 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
         wall_s=time.perf_counter() - wall0,
         max_deflection_m=float(np.max(np.linalg.norm(x - mesh.x0_m, axis=1))), newton_iterations=0,
         step_cuts=0, mass_balance_rel_error=abs(m_final - (m_initial + pumped - leaked)) / max(m_final, 1e-300),
-        energy_balance_rel_error=None, peak_pressure_Pa=peak,
+        energy_balance_rel_error=energy_err, peak_pressure_Pa=peak,
         sensor_positions_m=mesh.set_positions(x),
         history=ChamberHistory(np.asarray(hist_t), np.asarray([h[:1] for h in hist_p]),
                                np.zeros((len(hist_t), 1))),
         effect_cost_s=dict(eff.cost_s), penetrated_faces=penetrated_faces(x, mesh.triangles))
     res.diagnostics = {"steps": steps, "dt_s": dt, "dt_crit_s": dt_crit, "final_x_m": x,
-                       "n_elements": len(tris)}
+                       "n_elements": len(tris), "pressure_work_J": work_p,
+                       "strain_energy_J": (e_strain - e_strain0) if steps else 0.0,
+                       "kinetic_energy_J": ke, "dissipated_J": diss,
+                       "potential_J": (pot - pot0) if steps else 0.0}
     return res
