@@ -250,18 +250,23 @@ def test_energy_balance_when_pressurising_a_closed_chamber():
     assert errs[0.01] < errs[0.05]
 
 
-def test_explicit_tier_closes_its_energy_balance():
+def test_explicit_tier_closes_its_energy_balances():
     """Central difference conserves energy to O(omega dt)^2 with the kinetic energy in its own
     form (v(n-1/2) . M v(n+1/2) / 2): pressure work = strain + kinetic + drag on one chamber
-    pressurised with the film mass scaled x100 (measured 1e-4 at 4 us, 3e-4 at 2 us; the unscaled
-    film at 0.25 us 6e-4, at 0.5 us, 0.83 of the stable step, 5 %)."""
+    pressurised with the film mass scaled x100 (measured 1e-4 at 4 us, 4e-6 at 1 us; the unscaled
+    film at 0.25 us 6e-4, at 0.5 us, 0.83 of the stable step, 5 %). The fluid's side, pump work =
+    work on the membrane + stored compression, closes as the step resolves the fluid's own
+    oscillation (the explicit pressure rings at ~1 MPa here): 2.5 % at 4 us, 0.11 % at 1 us."""
     mesh = _mesh(segments=(0.015,))
-    for dt in (4e-6, 2e-6):
+    fluid = {}
+    for dt in (4e-6, 1e-6):
         r = _run(mesh, t_end_s=0.01, spec=InflationMembraneSpec(
             element_size_m=ES, stop_when_deployed=False, integrator="explicit", dt_s=dt,
             mass_scaling=100))
         assert r.failure is None and r.diagnostics["pressure_work_J"] > 0.0
         assert r.energy_balance_rel_error < 1e-3
+        fluid[dt] = r.fluid_energy_balance_rel_error
+    assert fluid[1e-6] < 0.005 and fluid[1e-6] < fluid[4e-6]
 
 
 def test_energy_balance_through_a_tie_release():

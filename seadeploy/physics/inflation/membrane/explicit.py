@@ -95,6 +95,7 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
     leaked = 0.0
     leak = [e for e in eff if e.effect.value == "leakage"]
     tie_times = []
+    over_since: dict = {}
     t = 0.0
     steps = 0
     node_dof = topo.node_dof
@@ -113,11 +114,21 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
     work_p = diss = 0.0
     e_strain = e_strain0 = pot = pot0 = None
     p_prev = vol_prev = None
+    # and the fluid's: pump work = work on the membrane + leak + merges + stored compression
+    pump_J = leak_J = merge_J = 0.0
+    stored = stored0 = None
+    dm_in, p_in_prev = 0.0, 0.0  # the mass pumped over the last step, the inlet's pressure before
     while t < t_end_s - 1e-15 and steps < spec.max_steps:
         vol, origin = vols(x, topo.tri_group, topo.n_groups)
         p = np.array([fl.pressure(mass_g[k], vol[k]) for k in range(topo.n_groups)])
         if p_prev is not None and len(p_prev) == len(p):
             work_p += float(np.sum(0.5 * (p_prev + p) * (vol - vol_prev)))
+        stored = float(np.sum(fl.stored_energy_J(mass_g, p)))
+        if stored0 is None:
+            stored0 = stored
+        inlet = topo.chamber_group[setup.inlet_chamber]
+        if dm_in:  # trapezoidal over the step, as the membrane's pressure work
+            pump_J += float(fl.delivery_work_J(dm_in, 0.5 * (p_in_prev + float(p[inlet]))))
         g[:] = 0.0
         e_strain = membrane_eval(x, tris, model.Dminv, model.area, model.thick, model.law, model.E_Pa,
                                  model.nu, model.delta, model.D, 1, g, hv, s1)
@@ -146,6 +157,7 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
         q = float(inflow.flow_m3ps(t, float(p[inlet])))
         mass_g[inlet] += q * dt * fl.rho_kgpm3
         pumped += q * dt * fl.rho_kgpm3
+        dm_in, p_in_prev = q * dt * fl.rho_kgpm3, float(p[inlet])
         if leak:
             out = np.zeros(topo.n_groups)
             d = np.zeros(topo.n_groups)
@@ -153,6 +165,7 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
                 e.flow_kgps(p, out, d)
             mass_g += dt * out
             leaked -= dt * float(np.sum(out))
+            leak_J -= float(np.sum(fl.delivery_work_J(dt * out, p)))
         peak = max(peak, float(np.max(p)))
         if float(np.max(s1)) > model.burst_stress_Pa:
             failure = f"burst at t = {t:.4g} s (explicit tier)"
@@ -165,15 +178,24 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
         routed = mesh.ties_routed(x, topo.held, spec.tie_release_angle_deg)
         for k, (ca, _cb) in enumerate(mesh.tie_chambers):
             if new_held[k] and (p[topo.chamber_group[ca]] >= setup.tie_release_Pa or routed[k]):
-                new_held[k] = False
-                rel = True
-                tie_times.append(t)
+                # as in the implicit runner: the clip yields to a sustained load (the explicit
+                # pressure rings in the fluid's own mode, microseconds), not to a spike
+                over_since.setdefault(k, t - dt)
+                if t - over_since[k] >= spec.tie_release_hold_s - 1e-12:
+                    new_held[k] = False
+                    rel = True
+                    tie_times.append(t)
+            else:
+                over_since.pop(k, None)
         p_prev, vol_prev = p, vol
         if rel:
             # the merged chambers' volumes and pressures are new quantities: the work resumes
             # from the next step's pair (one step of thousands left out)
             p_prev = None
             old_cg = topo.chamber_group.copy()
+            v_old, _ = vols(x, topo.tri_group, topo.n_groups)
+            p_old = np.array([fl.pressure(mass_g[k], v_old[k]) for k in range(topo.n_groups)])
+            merge_J += float(np.sum(fl.stored_energy_J(mass_g, p_old)))
             topo = build_topology(model, tuple(new_held), bordered=False)
             node_dof = topo.node_dof
             m_dof = np.bincount(node_dof, weights=mass, minlength=node_dof.max() + 1)
@@ -182,6 +204,9 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
                 ch = int(np.flatnonzero(old_cg == go)[0])
                 mg[topo.chamber_group[ch]] += mass_g[go]
             mass_g = mg
+            v_new, _ = vols(x, topo.tri_group, topo.n_groups)
+            merge_J -= float(np.sum(fl.stored_energy_J(
+                mass_g, np.array([fl.pressure(mass_g[k], v_new[k]) for k in range(topo.n_groups)]))))
         elif not deployed and all(not h for h in topo.held) and p[topo.chamber_group[setup.inlet_chamber]] >= deploy_p:
             deployed = True
             deploy_t = t
@@ -199,8 +224,10 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
         diss -= dt * sum(ctx.power.values())
         gained = (e_strain - e_strain0) + ke + diss + (pot - pot0)
         energy_err = abs(work_p - gained) / max(abs(work_p), abs(gained), 1e-300)
+        fluid_out = work_p + leak_J + merge_J + (stored - stored0)
+        fluid_err = abs(pump_J - fluid_out) / max(abs(pump_J), abs(fluid_out), 1e-300)
     else:
-        energy_err, gained, ke = None, 0.0, 0.0
+        energy_err, fluid_err, gained, ke = None, None, 0.0, 0.0
     m_final = float(np.sum(mass_g))
     res = InflationResult(
         model="membrane", deployed=deployed, failure=failure, deploy_time_s=deploy_t,
@@ -209,7 +236,8 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
         wall_s=time.perf_counter() - wall0,
         max_deflection_m=float(np.max(np.linalg.norm(x - mesh.x0_m, axis=1))), newton_iterations=0,
         step_cuts=0, mass_balance_rel_error=abs(m_final - (m_initial + pumped - leaked)) / max(m_final, 1e-300),
-        energy_balance_rel_error=energy_err, peak_pressure_Pa=peak,
+        energy_balance_rel_error=energy_err, fluid_energy_balance_rel_error=fluid_err,
+        peak_pressure_Pa=peak,
         sensor_positions_m=mesh.set_positions(x),
         history=ChamberHistory(np.asarray(hist_t), np.asarray([h[:1] for h in hist_p]),
                                np.zeros((len(hist_t), 1))),
@@ -218,5 +246,7 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
                        "n_elements": len(tris), "pressure_work_J": work_p,
                        "strain_energy_J": (e_strain - e_strain0) if steps else 0.0,
                        "kinetic_energy_J": ke, "dissipated_J": diss,
-                       "potential_J": (pot - pot0) if steps else 0.0}
+                       "potential_J": (pot - pot0) if steps else 0.0,
+                       "pump_work_J": pump_J, "leak_work_J": leak_J, "merge_dissipation_J": merge_J,
+                       "fluid_stored_energy_J": (stored - stored0) if steps else 0.0}
     return res
