@@ -121,7 +121,7 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
     while t < t_end_s - 1e-15 and steps < spec.max_steps:
         vol, origin = vols(x, topo.tri_group, topo.n_groups)
         p = np.array([fl.pressure(mass_g[k], vol[k]) for k in range(topo.n_groups)])
-        if p_prev is not None and len(p_prev) == len(p):
+        if p_prev is not None:
             work_p += float(np.sum(0.5 * (p_prev + p) * (vol - vol_prev)))
         stored = float(np.sum(fl.stored_energy_J(mass_g, p)))
         if stored0 is None:
@@ -189,12 +189,11 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
                 over_since.pop(k, None)
         p_prev, vol_prev = p, vol
         if rel:
-            # the merged chambers' volumes and pressures are new quantities: the work resumes
-            # from the next step's pair (one step of thousands left out)
-            p_prev = None
+            # this step's work on the chambers as they were; the merged ones start afresh at x
             old_cg = topo.chamber_group.copy()
             v_old, _ = vols(x, topo.tri_group, topo.n_groups)
             p_old = np.array([fl.pressure(mass_g[k], v_old[k]) for k in range(topo.n_groups)])
+            work_p += float(np.sum(0.5 * (p + p_old) * (v_old - vol)))
             merge_J += float(np.sum(fl.stored_energy_J(mass_g, p_old)))
             topo = build_topology(model, tuple(new_held), bordered=False)
             node_dof = topo.node_dof
@@ -205,8 +204,9 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
                 mg[topo.chamber_group[ch]] += mass_g[go]
             mass_g = mg
             v_new, _ = vols(x, topo.tri_group, topo.n_groups)
-            merge_J -= float(np.sum(fl.stored_energy_J(
-                mass_g, np.array([fl.pressure(mass_g[k], v_new[k]) for k in range(topo.n_groups)]))))
+            p_new = np.array([fl.pressure(mass_g[k], v_new[k]) for k in range(topo.n_groups)])
+            merge_J -= float(np.sum(fl.stored_energy_J(mass_g, p_new)))
+            p_prev, vol_prev = p_new, v_new
         elif not deployed and all(not h for h in topo.held) and p[topo.chamber_group[setup.inlet_chamber]] >= deploy_p:
             deployed = True
             deploy_t = t
