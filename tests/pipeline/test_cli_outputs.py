@@ -111,7 +111,7 @@ def test_shipped_scenario_runs(name, tmp_path):
         assert inf["penetrated_faces"] == 0
         # the membrane's energy balance closes once the film's stretch released at each tie is booked
         # (tests/membrane/test_dynamics.py: that loss is the elastic energy the film held)
-        assert inf["energy_balance_rel_error"] < 0.02
+        assert inf["energy_balance_rel_error"] < 0.02 and inf["tie_release_dissipation_J"] > 0.0
         # the lumped tier on the same tube (scenarios/seed_tube.yaml) deploys later, within a stated bound:
         # it fills round-cylinder chambers (49.8 cm^3) where the membrane's pinched ends and folds hold
         # ~46 cm^3 (static straight tube at 4.5 mm, -8 %); measured +11.5 % at 4.5 mm, +13.6 % at 6 mm

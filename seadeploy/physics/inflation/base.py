@@ -108,6 +108,9 @@ class InflationResult:
     # the fluid's side: pump work against the chambers' work on the membrane, the jets through
     # released ties, the leak, merges and the fluid's compression energy
     fluid_energy_balance_rel_error: float | None = None
+    # implicit membrane: the film's stretch let go at the tie releases, damped within the step
+    # after each (a term of the energy balance; the explicit tier resolves the recoil: None)
+    tie_release_dissipation_J: float | None = None
     peak_pressure_Pa: float | None = None
     sensor_positions_m: list[list[float]] = field(default_factory=list)
     effect_cost_s: dict[str, float] = field(default_factory=dict)

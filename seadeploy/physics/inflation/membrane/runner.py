@@ -401,7 +401,7 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
         simulated_s=st.t_s, wall_s=time.perf_counter() - wall0,
         max_deflection_m=float(np.max(disp)), newton_iterations=integ.stats.newton_iterations,
         step_cuts=cuts, mass_balance_rel_error=mass_err, energy_balance_rel_error=energy_err,
-        fluid_energy_balance_rel_error=fluid_err,
+        fluid_energy_balance_rel_error=fluid_err, tie_release_dissipation_J=release_J,
         peak_pressure_Pa=peak_p, sensor_positions_m=sensors,
         history=ChamberHistory(np.asarray(hist_t), hp, np.asarray(hist_v)),
         effect_cost_s=dict(eff.cost_s), penetrated_faces=penetrated_faces(st.x, mesh.triangles),
