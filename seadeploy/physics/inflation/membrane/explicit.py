@@ -74,6 +74,9 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
         group_volumes(xx, tris, tg, o, vv)
         return vv, o
 
+    def pressures(m, vv):
+        return np.array([fl.pressure(m[k], vv[k]) for k in range(len(vv))])
+
     vol, origin = vols(x, topo.tri_group, topo.n_groups)
     gtmp = np.zeros((n, 3))
     gn2 = np.zeros(topo.n_groups)
@@ -120,7 +123,7 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
     dm_in, p_in_prev = 0.0, 0.0  # the mass pumped over the last step, the inlet's pressure before
     while t < t_end_s - 1e-15 and steps < spec.max_steps:
         vol, origin = vols(x, topo.tri_group, topo.n_groups)
-        p = np.array([fl.pressure(mass_g[k], vol[k]) for k in range(topo.n_groups)])
+        p = pressures(mass_g, vol)
         if p_prev is not None:
             work_p += float(np.sum(0.5 * (p_prev + p) * (vol - vol_prev)))
         stored = float(np.sum(fl.stored_energy_J(mass_g, p)))
@@ -192,7 +195,7 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
             # this step's work on the chambers as they were; the merged ones start afresh at x
             old_cg = topo.chamber_group.copy()
             v_old, _ = vols(x, topo.tri_group, topo.n_groups)
-            p_old = np.array([fl.pressure(mass_g[k], v_old[k]) for k in range(topo.n_groups)])
+            p_old = pressures(mass_g, v_old)
             work_p += float(np.sum(0.5 * (p + p_old) * (v_old - vol)))
             merge_J += float(np.sum(fl.stored_energy_J(mass_g, p_old)))
             topo = build_topology(model, tuple(new_held), bordered=False)
@@ -204,7 +207,7 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
                 mg[topo.chamber_group[ch]] += mass_g[go]
             mass_g = mg
             v_new, _ = vols(x, topo.tri_group, topo.n_groups)
-            p_new = np.array([fl.pressure(mass_g[k], v_new[k]) for k in range(topo.n_groups)])
+            p_new = pressures(mass_g, v_new)
             merge_J -= float(np.sum(fl.stored_energy_J(mass_g, p_new)))
             p_prev, vol_prev = p_new, v_new
         elif not deployed and all(not h for h in topo.held) and p[topo.chamber_group[setup.inlet_chamber]] >= deploy_p:

@@ -233,7 +233,7 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
     # which the implicit step (milliseconds) damps within that step, as the water would within a
     # few periods. That step's energy deficit is booked here, apart from the rest of the balance.
     release_J = 0.0
-    strain_at_release_J = 0.0
+    strain_at_release_J = e_released = 0.0
     peak_p = float(np.max(p_g)) if p_g.size else 0.0
     next_rec = 0.0
     vol_prev = integ.volumes(x0)
@@ -273,14 +273,13 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
                 break
             continue
         steps += 1
-        if cooldown:  # the first step from a merged state (after its cuts)
-            e_before = integ.strain_energy(st.x)
-            ke_before = 0.5 * float(np.sum(node_mass[:, None] * st.v**2))
-            pot_before = pot
+        if cooldown:  # the first step from a merged state (after its cuts): st is as released
+            ke_before, pot_before = ke, pot
         pumped += float(np.sum(m_in))
         leaked -= en.get("_leak_kg", 0.0) - 0.0
         vol_new = integ.volumes(new.x)
-        work_p += float(np.sum(0.5 * (st.pressure_Pa + new.pressure_Pa) * (vol_new - vol_prev)))
+        d_work = float(np.sum(0.5 * (st.pressure_Pa + new.pressure_Pa) * (vol_new - vol_prev)))
+        work_p += d_work
         diss += h * en.get("_power", 0.0)
         orifice_J += en.get("_orifice_J", 0.0)
         # the fluid's side: the pump brings its mass in at the inlet chamber's pressure (its
@@ -294,8 +293,7 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
         ke = 0.5 * float(np.sum(node_mass[:, None] * new.v**2))
         jump_ke += 0.5 * float(np.sum(node_mass[:, None] * (new.v - st.v) ** 2))
         if cooldown:
-            d_work = float(np.sum(0.5 * (st.pressure_Pa + new.pressure_Pa) * (vol_new - vol_prev)))
-            release_J += d_work - ((integ.strain_energy(new.x) - e_before) + (ke - ke_before)
+            release_J += d_work - ((integ.strain_energy(new.x) - e_released) + (ke - ke_before)
                                    + h * en.get("_power", 0.0) + (pot - pot_before))
         st = new
         vol_prev = vol_new
@@ -336,7 +334,8 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
             old_mass = st.mass_kg.copy()
             # a vented (never-filled) chamber joins holding the ambient water it enclosed
             v_old = integ.volumes(st.x)
-            strain_at_release_J += integ.strain_energy(st.x)
+            e_released = integ.strain_energy(st.x)
+            strain_at_release_J += e_released
             for g_old in np.flatnonzero(integ.vented):
                 add = fl.rho_kgpm3 * max(float(v_old[g_old]), 0.0)
                 old_mass[g_old] += add
@@ -406,14 +405,13 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
         history=ChamberHistory(np.asarray(hist_t), hp, np.asarray(hist_v)),
         effect_cost_s=dict(eff.cost_s), penetrated_faces=penetrated_faces(st.x, mesh.triangles),
         extension_m=reach_m(st.x) if ends is not None else None, unfolded_time_s=unfolded_t)
+    analyses = getattr(integ.solver, "n_analyse", integ.solver.n_factor)
     result.diagnostics = {"steps": steps, "linear_solves": integ.stats.linear_solves,
                           "linear_solve_s": integ.solver.time_s,
-                          "linear_analyses": getattr(integ.solver, "n_analyse", integ.solver.n_factor),
+                          "linear_analyses": analyses,
                           # fresh fill-reducing orderings (the block solver keeps one across
                           # patterns while the fill stays close; the others order every analysis)
-                          "linear_orderings": getattr(integ.solver, "n_order",
-                                                      getattr(integ.solver, "n_analyse",
-                                                              integ.solver.n_factor)),
+                          "linear_orderings": getattr(integ.solver, "n_order", analyses),
                           "linear_fallbacks": getattr(integ.solver, "n_fallback", 0), "pumped_kg": pumped,
                           "leaked_kg": leaked, "initial_mass_kg": m_initial,
                           "vented_in_kg": vented_kg,

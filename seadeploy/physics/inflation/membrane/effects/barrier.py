@@ -351,9 +351,9 @@ class EffectBarrierContact(MembraneEffect):
         self._keys_sorted = np.zeros(0, np.int64)
         self._move, self._step, self._zero = np.zeros(n), np.zeros(n), np.zeros((n, 3))
         self.patch_keys, self.patch_dhat = np.zeros(0, np.int64), np.zeros(0)
+        self._set(np.zeros((0, 4), np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64))
         if x_init_m is not None and exclude_m > 0.0:
             self._guard_patches(np.ascontiguousarray(x_init_m, float), exclude_m, guard_thin)
-        self._set(np.zeros((0, 4), np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64))
 
     def _guard_patches(self, x0, exclude_m, thin):
         """Pairs of one patch in the reference state (closer than ``exclude_m``) that are at
@@ -363,27 +363,9 @@ class EffectBarrierContact(MembraneEffect):
         thin chamber over one rest point), each within PATCH_FRACTION of its initial distance:
         it starts inactive and stops the sheets from crossing each other; pairs closer than
         THIN_FLOOR dhat (the sheets at a seam, a tie, the sealing end) stay unguarded."""
-        n, m, ne = len(x0), len(self.tris), len(self.edges)
-        lo_n, hi_n = np.empty((n, 3)), np.empty((n, 3))
-        lo_t, hi_t = np.empty((m, 3)), np.empty((m, 3))
-        lo_e, hi_e = np.empty((ne, 3)), np.empty((ne, 3))
-        zero = np.zeros_like(self.ref)
-        _boxes(self.ref, self.node_idx, zero, exclude_m, lo_n, hi_n)
-        _boxes(self.ref, self.tris, zero, 0.0, lo_t, hi_t)
-        _boxes(self.ref, self.edges, zero, 0.5 * exclude_m, lo_e, hi_e)
-        keys, dist = [], []
-        for kind, (alo, ahi, blo, bhi, same) in ((PT, (lo_n, hi_n, lo_t, hi_t, False)),
-                                                  (EE, (lo_e, hi_e, lo_e, hi_e, True))):
-            n_raw = self._raw_pairs(alo, ahi, blo, bhi, same)
-            cap = max(n_raw, 1)
-            out_nodes, out_kind = np.empty((cap, 4), np.int64), np.empty(cap, np.int64)
-            out_key, out_d = np.empty(cap, np.int64), np.empty(cap)
-            cnt = _select(self._raw, n_raw, kind, x0, self.tris, self.edges, self.node_layer,
-                          self.tri_layer, self.edge_layer, self.ref, self.ex2, -1.0,
-                          self.patch_keys, True, out_nodes, out_kind, out_key, out_d, 0, m, ne, n)
-            keys.append(out_key[:cnt])
-            dist.append(out_d[:cnt])
-        keys, dist = np.concatenate(keys), np.concatenate(dist)
+        # the pairs' boxes in the reference state, their distances at x0
+        _, _, keys, dist = self._pairs(x0, np.zeros_like(x0), exclude_m, -1.0, box_x=self.ref,
+                                       patches_only=True)
         keep = dist >= (THIN_FLOOR if thin else 1.0 / PATCH_FRACTION) * self.dhat
         order = np.argsort(keys[keep])
         self.patch_keys = np.ascontiguousarray(keys[keep][order])
@@ -410,15 +392,17 @@ class EffectBarrierContact(MembraneEffect):
                 return n_raw
             self._raw = np.zeros((2 * n_raw, 2), np.int64)
 
-    def _pairs(self, x, dx, pad, reach):
-        """Admissible pairs whose boxes (swept by dx, padded) overlap, within reach (if >= 0)."""
+    def _pairs(self, x, dx, pad, reach, *, box_x=None, patches_only=False):
+        """Admissible pairs whose boxes (at ``box_x``, default x; swept by dx, padded) overlap,
+        within reach (if >= 0) at x; ``patches_only``: every pair of one patch (:func:`_select`)."""
         n = len(x)
+        bx = x if box_x is None else box_x
         lo_n, hi_n = np.empty((n, 3)), np.empty((n, 3))
         lo_t, hi_t = np.empty((len(self.tris), 3)), np.empty((len(self.tris), 3))
         lo_e, hi_e = np.empty((len(self.edges), 3)), np.empty((len(self.edges), 3))
-        _boxes(x, self.node_idx, dx, pad, lo_n, hi_n)
-        _boxes(x, self.tris, dx, 0.0, lo_t, hi_t)
-        _boxes(x, self.edges, dx, 0.5 * pad, lo_e, hi_e)
+        _boxes(bx, self.node_idx, dx, pad, lo_n, hi_n)
+        _boxes(bx, self.tris, dx, 0.0, lo_t, hi_t)
+        _boxes(bx, self.edges, dx, 0.5 * pad, lo_e, hi_e)
         cap = max(256, len(self.nodes))
         while True:
             out_nodes = np.empty((cap, 4), np.int64)
@@ -431,7 +415,7 @@ class EffectBarrierContact(MembraneEffect):
                 n_raw = self._raw_pairs(alo, ahi, blo, bhi, same)
                 cnt = _select(self._raw, n_raw, kind, x, self.tris, self.edges, self.node_layer,
                               self.tri_layer, self.edge_layer, self.ref, self.ex2, reach,
-                              self.patch_keys, False, out_nodes,
+                              self.patch_keys, patches_only, out_nodes,
                               out_kind, out_key, out_d, cnt, len(self.tris), len(self.edges), n)
             if cnt <= cap:
                 return out_nodes[:cnt], out_kind[:cnt], out_key[:cnt], out_d[:cnt]
