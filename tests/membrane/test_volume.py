@@ -80,3 +80,46 @@ def test_volume_gradient_and_hessian_fd():
         group_volume_grads(xp, tris, grp, o, np.ones(1), gp)
         group_volume_grads(xm, tris, grp, o, np.ones(1), gm)
         assert np.abs((gp - gm).ravel() / (2 * h) - Hd[:, k]).max() < 1e-8
+
+
+def test_each_group_gradient_and_first_moment():
+    """Two closed spheres as two groups: ``group_volume_grads_each`` holds each group's own
+    gradient; the hydrostatic kernel's energy is ``c V (z_c - o_z)`` (a sphere symmetric about
+    its centre z_c) and its gradient matches central differences."""
+    from seadeploy.physics.inflation.membrane.effects.fluid_terms import hydrostatic_kernel
+    from seadeploy.physics.inflation.membrane.volume import group_volume_grads_each, group_z_moments
+
+    m = mesh_octahedron_sphere(0.5, 2)
+    nn = len(m.rest_m)
+    x = np.vstack([m.rest_m + [0.0, 0.0, 2.0], m.rest_m + [3.0, 0.0, -1.0]])
+    tris = np.vstack([m.triangles, m.triangles + nn])
+    grp = np.repeat(np.arange(2, dtype=np.int64), len(m.triangles))
+    o = np.array([[0.1, -0.2, 1.7], [3.0, 0.4, -0.5]])
+    each = np.zeros((2, 2 * nn, 3))
+    group_volume_grads_each(x, tris, grp, o, each)
+    for k in range(2):
+        gk = np.zeros_like(x)
+        group_volume_grads(x, tris, grp, o, np.eye(2)[k], gk)
+        assert np.array_equal(each[k], gk)
+    v = np.zeros(2)
+    group_volumes(x, tris, grp, o, v)
+    zm = np.zeros(2)
+    group_z_moments(x, tris, grp, o, zm)
+    np.testing.assert_allclose(zm, v * np.array([2.0 - 1.7, -1.0 + 0.5]), rtol=1e-12)
+    coeff = np.array([9.81e3, -2.0e3])
+    g = np.zeros_like(x)
+    e = hydrostatic_kernel(x, tris, grp, o, coeff, g)
+    assert abs(e - float(coeff @ zm)) < 1e-12 * abs(float(coeff @ zm)) + 1e-15
+    rng = np.random.default_rng(3)
+    xr = x + 0.02 * rng.normal(size=x.shape)
+    g = np.zeros_like(x)
+    hydrostatic_kernel(xr, tris, grp, o, coeff, g)
+    h = 1e-6
+    for k in rng.choice(x.size, 40, replace=False):
+        xp, xm = xr.copy(), xr.copy()
+        xp.flat[k] += h
+        xm.flat[k] -= h
+        z = np.zeros_like(x)
+        fd = (hydrostatic_kernel(xp, tris, grp, o, coeff, z)
+              - hydrostatic_kernel(xm, tris, grp, o, coeff, z)) / (2 * h)
+        assert abs(fd - g.flat[k]) < 1e-6 * np.abs(g).max()

@@ -42,10 +42,19 @@ def group_centroids(x, tris, tri_group, n_groups, out):
 
 
 @njit(cache=True)
-def _tet_volume(a, b, c):
+def _tet_volume(a0, a1, a2, b0, b1, b2, c0, c1, c2):
     """Signed volume of the tetrahedron (origin, a, b, c): (a . (b x c)) / 6."""
-    return (a[0] * (b[1] * c[2] - b[2] * c[1]) + a[1] * (b[2] * c[0] - b[0] * c[2])
-            + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6.0
+    return (a0 * (b1 * c2 - b2 * c1) + a1 * (b2 * c0 - b0 * c2) + a2 * (b0 * c1 - b1 * c0)) / 6.0
+
+
+@njit(cache=True)
+def _corners(x, tris, e, o):
+    """The three corners of triangle e about the point o, as nine scalars (no temporaries:
+    an array per corner costs more than the arithmetic)."""
+    i, j, k = tris[e, 0], tris[e, 1], tris[e, 2]
+    return (x[i, 0] - o[0], x[i, 1] - o[1], x[i, 2] - o[2],
+            x[j, 0] - o[0], x[j, 1] - o[1], x[j, 2] - o[2],
+            x[k, 0] - o[0], x[k, 1] - o[1], x[k, 2] - o[2])
 
 
 @njit(cache=True)
@@ -56,17 +65,16 @@ def group_volumes(x, tris, tri_group, origin, out):
         g = tri_group[e]
         if g < 0:
             continue
-        a = x[tris[e, 0]] - origin[g]
-        b = x[tris[e, 1]] - origin[g]
-        c = x[tris[e, 2]] - origin[g]
-        out[g] += _tet_volume(a, b, c)
+        a0, a1, a2, b0, b1, b2, c0, c1, c2 = _corners(x, tris, e, origin[g])
+        out[g] += _tet_volume(a0, a1, a2, b0, b1, b2, c0, c1, c2)
 
 
 @njit(cache=True)
-def _cross(a, b, out, scale):
-    out[0] += scale * (a[1] * b[2] - a[2] * b[1])
-    out[1] += scale * (a[2] * b[0] - a[0] * b[2])
-    out[2] += scale * (a[0] * b[1] - a[1] * b[0])
+def _add_cross(out, n, a0, a1, a2, b0, b1, b2, s):
+    """``out[n] += s (a x b)``."""
+    out[n, 0] += s * (a1 * b2 - a2 * b1)
+    out[n, 1] += s * (a2 * b0 - a0 * b2)
+    out[n, 2] += s * (a0 * b1 - a1 * b0)
 
 
 @njit(cache=True)
@@ -77,12 +85,10 @@ def group_volume_grads(x, tris, tri_group, origin, scale, gnode):
         if g < 0 or scale[g] == 0.0:
             continue
         s = scale[g] / 6.0
-        a = x[tris[e, 0]] - origin[g]
-        b = x[tris[e, 1]] - origin[g]
-        c = x[tris[e, 2]] - origin[g]
-        _cross(b, c, gnode[tris[e, 0]], s)
-        _cross(c, a, gnode[tris[e, 1]], s)
-        _cross(a, b, gnode[tris[e, 2]], s)
+        a0, a1, a2, b0, b1, b2, c0, c1, c2 = _corners(x, tris, e, origin[g])
+        _add_cross(gnode, tris[e, 0], b0, b1, b2, c0, c1, c2, s)
+        _add_cross(gnode, tris[e, 1], c0, c1, c2, a0, a1, a2, s)
+        _add_cross(gnode, tris[e, 2], a0, a1, a2, b0, b1, b2, s)
 
 
 @njit(cache=True)
@@ -90,16 +96,16 @@ def group_volume_grads_each(x, tris, tri_group, origin, out):
     """``dV_g/dx`` of every group at once into ``out`` (n_groups, n, 3; zeroed here), for the
     bordering rows and columns of the Newton matrix."""
     out[:] = 0.0
+    s = 1.0 / 6.0
     for e in range(tris.shape[0]):
         g = tri_group[e]
         if g < 0:
             continue
-        a = x[tris[e, 0]] - origin[g]
-        b = x[tris[e, 1]] - origin[g]
-        c = x[tris[e, 2]] - origin[g]
-        _cross(b, c, out[g, tris[e, 0]], 1.0 / 6.0)
-        _cross(c, a, out[g, tris[e, 1]], 1.0 / 6.0)
-        _cross(a, b, out[g, tris[e, 2]], 1.0 / 6.0)
+        a0, a1, a2, b0, b1, b2, c0, c1, c2 = _corners(x, tris, e, origin[g])
+        og = out[g]
+        _add_cross(og, tris[e, 0], b0, b1, b2, c0, c1, c2, s)
+        _add_cross(og, tris[e, 1], c0, c1, c2, a0, a1, a2, s)
+        _add_cross(og, tris[e, 2], a0, a1, a2, b0, b1, b2, s)
 
 
 @njit(cache=True)
@@ -110,14 +116,14 @@ def add_pressure_hessian(x, tris, tri_group, origin, scale, hv):
         if g < 0 or scale[g] == 0.0:
             continue
         s = scale[g] / 6.0
+        H = hv[e]
+        o = origin[g]
         for a in range(3):
             b = (a + 1) % 3
-            c = (a + 2) % 3
-            xc = x[tris[e, c]] - origin[g]
+            nc = tris[e, (a + 2) % 3]
             # block (a, b) = -s [xc]x ; block (b, a) = +s [xc]x
             # [v]x = [[0, -v2, v1], [v2, 0, -v0], [-v1, v0, 0]]
-            m01, m02, m12 = -xc[2], xc[1], -xc[0]
-            H = hv[e]
+            m01, m02, m12 = -(x[nc, 2] - o[2]), x[nc, 1] - o[1], -(x[nc, 0] - o[0])
             ra, rb = 3 * a, 3 * b
             H[ra + 0, rb + 1] += -s * m01
             H[ra + 0, rb + 2] += -s * m02
@@ -141,8 +147,6 @@ def group_z_moments(x, tris, tri_group, origin, out):
         g = tri_group[e]
         if g < 0:
             continue
-        a = x[tris[e, 0]] - origin[g]
-        b = x[tris[e, 1]] - origin[g]
-        c = x[tris[e, 2]] - origin[g]
-        v = _tet_volume(a, b, c)
-        out[g] += v * (a[2] + b[2] + c[2]) / 4.0
+        a0, a1, a2, b0, b1, b2, c0, c1, c2 = _corners(x, tris, e, origin[g])
+        v = _tet_volume(a0, a1, a2, b0, b1, b2, c0, c1, c2)
+        out[g] += v * (a2 + b2 + c2) / 4.0

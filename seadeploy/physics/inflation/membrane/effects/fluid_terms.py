@@ -14,6 +14,7 @@ from numba import njit
 
 from seadeploy.effects import Effect
 from seadeploy.physics.inflation.membrane.effects.base import MembraneEffect
+from seadeploy.physics.inflation.membrane.volume import _add_cross, _corners, _tet_volume
 
 __all__ = ["EffectHydrostatic", "EffectLeakage", "hydrostatic_kernel", "leakage_kernel"]
 
@@ -27,24 +28,16 @@ def hydrostatic_kernel(x, tris, tri_group, origin, coeff, g):
         if grp < 0 or coeff[grp] == 0.0:
             continue
         c = coeff[grp]
-        a = x[tris[e, 0]] - origin[grp]
-        b = x[tris[e, 1]] - origin[grp]
-        d = x[tris[e, 2]] - origin[grp]
-        v = (a[0] * (b[1] * d[2] - b[2] * d[1]) + a[1] * (b[2] * d[0] - b[0] * d[2])
-             + a[2] * (b[0] * d[1] - b[1] * d[0])) / 6.0
-        zb = (a[2] + b[2] + d[2]) / 4.0
+        a0, a1, a2, b0, b1, b2, d0, d1, d2 = _corners(x, tris, e, origin[grp])
+        v = _tet_volume(a0, a1, a2, b0, b1, b2, d0, d1, d2)
+        zb = (a2 + b2 + d2) / 4.0
         energy += c * v * zb
-        pts = (a, b, d)
+        # d(v zb)/dx_k = zb dv/dx_k + v/4 e_z, dv/dx_k = (p x q) / 6 for (k, p, q) cyclic
+        _add_cross(g, tris[e, 0], b0, b1, b2, d0, d1, d2, c * zb / 6.0)
+        _add_cross(g, tris[e, 1], d0, d1, d2, a0, a1, a2, c * zb / 6.0)
+        _add_cross(g, tris[e, 2], a0, a1, a2, b0, b1, b2, c * zb / 6.0)
         for k in range(3):
-            p = pts[(k + 1) % 3]
-            q = pts[(k + 2) % 3]
-            node = tris[e, k]
-            gx = (p[1] * q[2] - p[2] * q[1]) / 6.0
-            gy = (p[2] * q[0] - p[0] * q[2]) / 6.0
-            gz = (p[0] * q[1] - p[1] * q[0]) / 6.0
-            g[node, 0] += c * gx * zb
-            g[node, 1] += c * gy * zb
-            g[node, 2] += c * (gz * zb + v / 4.0)
+            g[tris[e, k], 2] += c * v / 4.0
     return energy
 
 
