@@ -163,7 +163,7 @@ def _clamp2(a, b, c):
     return l1 * cs * cs, l1 * cs * sn, l1 * sn * sn
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _element(Fm, law, E, nu, delta, D, S, Sp, CC, Q, Ct, hess):
     """Energy density and S (2x2), projected S and CC (3x3 ortho-Voigt) for one element."""
     E11 = 0.5 * (Fm[0, 0] ** 2 + Fm[1, 0] ** 2 + Fm[2, 0] ** 2 - 1.0)
@@ -257,6 +257,21 @@ def membrane_eval(x, tris, Dminv, area, thick, law, E, nu, delta, D, mode,
     each element's PSD-projected Hessian (row a*3+i, column b*3+j);
     ``stress1`` (m,) the largest principal 2nd Piola-Kirchhoff stress (Pa).
     """
+    # one inlined copy of the loop per mode, each with its mode a constant: the element law
+    # is inlined too and the branches a mode does not take are compiled out (a third of the
+    # Hessian pass, half the energy's: the law's scratch arrays no longer cross a call)
+    if mode == 2:
+        return _membrane_loop(x, tris, Dminv, area, thick, law, E, nu, delta, D, 2, grad, hv,
+                              stress1)
+    if mode == 1:
+        return _membrane_loop(x, tris, Dminv, area, thick, law, E, nu, delta, D, 1, grad, hv,
+                              stress1)
+    return _membrane_loop(x, tris, Dminv, area, thick, law, E, nu, delta, D, 0, grad, hv, stress1)
+
+
+@njit(cache=True, inline="always")
+def _membrane_loop(x, tris, Dminv, area, thick, law, E, nu, delta, D, mode, grad, hv, stress1):
+    """:func:`membrane_eval`'s element loop (inlined there once per mode)."""
     m = tris.shape[0]
     total = 0.0
     Fm = np.empty((3, 2))
