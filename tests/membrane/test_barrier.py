@@ -232,3 +232,51 @@ def test_guarded_sheets_of_the_folded_chambers_do_not_cross():
         assert r.mass_balance_rel_error < 1e-9
         pen[guard] = r.penetrated_faces
     assert pen[False] > 0 and pen[True] == 0
+
+
+def test_the_kernel_s_bound_chain_skips_only_pairs_out_of_reach():
+    """Over a random walk of iterates (small Newton-like corrections and large jumps) on two
+    wavy sheets pressed within a few dhat of each other, the barrier with its chain of distance
+    bounds gives the same energy, gradient and tangent as with every pair evaluated afresh at
+    each iterate; and it evaluates fewer than half the pairs after the first iterate."""
+    from seadeploy.physics.inflation.membrane.effects import barrier as B
+    from seadeploy.physics.inflation.membrane.effects.base import EffectContext
+    from seadeploy.physics.inflation.membrane.mesh import mesh_disk
+
+    m = mesh_disk(0.01, 0.001)
+    nn = len(m.rest_m)
+    rng = np.random.default_rng(5)
+    lo = m.rest_m.copy()
+    hi = m.rest_m.copy()
+    hi[:, 2] += 2.5e-4 + 1e-4 * np.sin(700 * hi[:, 0])
+    x0 = np.vstack([lo, hi])
+    tris = np.vstack([m.triangles, m.triangles + nn])
+    layer = np.repeat([0, 1], nn)
+    eff = EffectBarrierContact(tris, x0, kappa_N_per_m=1.0, dhat_m=1e-4, exclude_m=0.0,
+                               seabed_z_m=None, seabed_stiffness_N_per_m=0.0, node_layer=layer,
+                               tri_layer=np.repeat([0, 1], len(m.triangles)))
+    eff.begin_step(x0)
+    assert len(eff.nodes) > 100
+    n = len(x0)
+    x = x0.copy()
+    evaluated = []
+    for it in range(30):
+        step = 2e-5 if it % 7 == 6 else 1e-6
+        x = x + step * rng.normal(size=x.shape)
+        ctx = EffectContext(x, np.zeros_like(x), 1.0, np.zeros((n, 3)), np.zeros((n, 3, 3)),
+                            np.zeros(n, bool), np.zeros((n, 3)))
+        move = np.linalg.norm(x - eff.x_lb, axis=1)
+        evaluated.append(int(np.count_nonzero(eff.lb - 2 * move[eff.nodes].max(axis=1)
+                                              < eff.dhats)))
+        eff.forces(ctx)
+        g, k = np.zeros((n, 3)), np.zeros(len(eff.nodes))
+        e = B.barrier_kernel(x, eff.nodes, eff.kinds, eff.dhats, eff.dhat, eff.kappa, g,
+                             np.zeros((len(eff.nodes), 4)), np.zeros((len(eff.nodes), 3)), k,
+                             np.full(len(eff.nodes), -1.0), np.zeros(n))[0]
+        assert ctx.energy["contact"] == pytest.approx(e, rel=1e-12, abs=0.0)
+        np.testing.assert_allclose(ctx.g, g, rtol=0.0, atol=1e-12 * np.abs(g).max())
+        np.testing.assert_array_equal(eff.k, k)
+    assert e > 0.0  # pairs within reach all along
+    # after the first iterate, the small corrections leave most pairs' bounds out of reach
+    small = [c for i, c in enumerate(evaluated) if i % 7 not in (0, 6) and i > 0]
+    assert max(small) < 0.5 * len(eff.nodes)

@@ -192,16 +192,20 @@ def _distance_bound(move, d_ref, nodes):
 
 
 @njit(cache=True)
-def barrier_kernel(x, nodes, kinds, dhats, dhat, kappa, g, w_out, n_out, k_out, move, move_max,
-                   d_ref):
+def barrier_kernel(x, nodes, kinds, dhats, dhat, kappa, g, w_out, n_out, k_out, lb, move_lb):
     """Barrier of every pair, pair q acting within ``dhats[q]`` (<= ``dhat``) at the stiffness
     ``kappa dhat / dhats[q]`` (the same push at the same fraction of its reach): adds its
     gradient to ``g``, writes weights, unit separation and the Gauss-Newton stiffness ``b''``
     (zero beyond its reach). Returns (energy, smallest distance evaluated); the energy is
-    infinite if a pair touches. A pair that was ``d_ref`` apart at a reference state and cannot
-    have come within its reach since (:func:`_distance_bound`, nodes moved ``move``, at most
-    ``move_max``) carries nothing and is not evaluated (``k_out`` 0). The pairs come in
-    ascending ``d_ref``: past the first that no move can bring within dhat, none can."""
+    infinite if a pair touches.
+
+    ``lb[q]`` is a lower bound of pair q's distance at the last evaluation's positions, from
+    which the nodes moved ``move_lb``: a pair whose bound (:func:`_distance_bound`) keeps it
+    beyond its reach carries nothing and is not evaluated (``k_out`` 0); ``lb`` is updated to
+    the bound at x (the distance, where evaluated). The chain starts from the distances at the
+    step's start; between Newton iterates the nodes move little, so most pairs are not
+    evaluated again (bounded from the step's start alone, the pairs of layers pressed together
+    all were, once any node had moved their gap's worth)."""
     energy = 0.0
     dmin = math.inf
     w = np.empty(4)
@@ -209,15 +213,14 @@ def barrier_kernel(x, nodes, kinds, dhats, dhat, kappa, g, w_out, n_out, k_out, 
     X = np.empty((4, 3))
     n = nodes.shape[0]
     for q in range(n):
-        if d_ref[q] - 2.0 * move_max >= dhat:
-            for r in range(q, n):
-                k_out[r] = 0.0
-            break
         dh = dhats[q]
-        if _distance_bound(move, d_ref[q], nodes[q]) >= dh:
+        b = _distance_bound(move_lb, lb[q], nodes[q])
+        if b >= dh:
+            lb[q] = b
             k_out[q] = 0.0
             continue
         d = pair_geometry(x, nodes[q], kinds[q], w, nrm, X)
+        lb[q] = d
         dmin = min(dmin, d)
         e, de, d2e = barrier(d, dh, kappa * (dhat / dh))
         for a in range(4):
@@ -348,6 +351,7 @@ class EffectBarrierContact(MembraneEffect):
         self.n_ccd_limited = 0
         self._raw = np.zeros((4096, 2), np.int64)
         self.d_start = np.zeros(0)
+        self.lb, self.x_lb = np.zeros(0), np.zeros((n, 3))
         self._keys_sorted = np.zeros(0, np.int64)
         self._move, self._step, self._zero = np.zeros(n), np.zeros(n), np.zeros((n, 3))
         self.patch_keys, self.patch_dhat = np.zeros(0, np.int64), np.zeros(0)
@@ -441,12 +445,15 @@ class EffectBarrierContact(MembraneEffect):
             nodes, kinds, keys, d = self._pairs(x, np.zeros_like(x), self.ccd_reach, self.ccd_reach)
             self._anchor(x, nodes, kinds, keys, d)
         near = d < reach
-        # in ascending distance (the kernels stop at the first pair no move can bring close)
+        # in ascending distance (the CCD kernel stops at the first pair no move can bring close)
         order = np.argsort(d[near], kind="stable")
         self._set(nodes[near][order], kinds[near][order], keys[near][order])
         self.d_start = d[near][order]
         self._keys_sorted = np.sort(self.keys)
         self.x_start = x.copy()
+        # the barrier kernel's chain of distance lower bounds starts from the distances here
+        self.lb = self.d_start.copy()
+        self.x_lb = x.copy()
         self.lagged = True
 
     def accept(self, x: np.ndarray) -> bool:
@@ -503,10 +510,10 @@ class EffectBarrierContact(MembraneEffect):
         if not self.lagged:  # explicit use: detect at every evaluation
             self.begin_step(ctx.x)
             self.lagged = False
-        move_max = node_moves(ctx.x, self.x_start, self._move)
+        node_moves(ctx.x, self.x_lb, self._move)
         e, dmin = barrier_kernel(ctx.x, self.nodes, self.kinds, self.dhats, self.dhat, self.kappa,
-                                 ctx.g,
-                                 self.w, self.nrm, self.k, self._move, move_max, self.d_start)
+                                 ctx.g, self.w, self.nrm, self.k, self.lb, self._move)
+        self.x_lb[:] = ctx.x
         self.min_distance_m = min(self.min_distance_m, dmin)
         if not math.isfinite(e):
             ctx.g[0, 0] = math.nan  # a touching pair: this iterate is rejected
