@@ -234,6 +234,23 @@ def test_guarded_sheets_of_the_folded_chambers_do_not_cross():
     assert pen[False] > 0 and pen[True] == 0
 
 
+def _pressed_sheets():
+    """Two wavy disks of film pressed within a few dhat (1e-4 m) of each other."""
+    from seadeploy.physics.inflation.membrane.mesh import mesh_disk
+
+    m = mesh_disk(0.01, 0.001)
+    nn = len(m.rest_m)
+    hi = m.rest_m.copy()
+    hi[:, 2] += 2.5e-4 + 1e-4 * np.sin(700 * hi[:, 0])
+    x0 = np.vstack([m.rest_m, hi])
+    tris = np.vstack([m.triangles, m.triangles + nn])
+    eff = EffectBarrierContact(tris, x0, kappa_N_per_m=1.0, dhat_m=1e-4, exclude_m=0.0,
+                               seabed_z_m=None, seabed_stiffness_N_per_m=0.0,
+                               node_layer=np.repeat([0, 1], nn),
+                               tri_layer=np.repeat([0, 1], len(m.triangles)))
+    return x0, eff
+
+
 def test_the_kernel_s_bound_chain_skips_only_pairs_out_of_reach():
     """Over a random walk of iterates (small Newton-like corrections and large jumps) on two
     wavy sheets pressed within a few dhat of each other, the barrier with its chain of distance
@@ -241,20 +258,9 @@ def test_the_kernel_s_bound_chain_skips_only_pairs_out_of_reach():
     each iterate; and it evaluates fewer than half the pairs after the first iterate."""
     from seadeploy.physics.inflation.membrane.effects import barrier as B
     from seadeploy.physics.inflation.membrane.effects.base import EffectContext
-    from seadeploy.physics.inflation.membrane.mesh import mesh_disk
 
-    m = mesh_disk(0.01, 0.001)
-    nn = len(m.rest_m)
     rng = np.random.default_rng(5)
-    lo = m.rest_m.copy()
-    hi = m.rest_m.copy()
-    hi[:, 2] += 2.5e-4 + 1e-4 * np.sin(700 * hi[:, 0])
-    x0 = np.vstack([lo, hi])
-    tris = np.vstack([m.triangles, m.triangles + nn])
-    layer = np.repeat([0, 1], nn)
-    eff = EffectBarrierContact(tris, x0, kappa_N_per_m=1.0, dhat_m=1e-4, exclude_m=0.0,
-                               seabed_z_m=None, seabed_stiffness_N_per_m=0.0, node_layer=layer,
-                               tri_layer=np.repeat([0, 1], len(m.triangles)))
+    x0, eff = _pressed_sheets()
     eff.begin_step(x0)
     assert len(eff.nodes) > 100
     n = len(x0)
@@ -280,3 +286,32 @@ def test_the_kernel_s_bound_chain_skips_only_pairs_out_of_reach():
     # after the first iterate, the small corrections leave most pairs' bounds out of reach
     small = [c for i, c in enumerate(evaluated) if i % 7 not in (0, 6) and i > 0]
     assert max(small) < 0.5 * len(eff.nodes)
+
+
+def test_the_ccd_kernel_s_bound_chain_gives_the_same_time_of_impact():
+    """Over a random walk of iterates, each with a trial motion that closes the sheets (some far
+    enough to be cut short), the CCD with its chain of distance bounds admits exactly the step
+    that the same kernel without the chain does."""
+    from seadeploy.physics.inflation.membrane.effects import barrier as B
+
+    rng = np.random.default_rng(7)
+    x0, eff = _pressed_sheets()
+    eff.begin_step(x0)
+    n = len(x0)
+    x = x0.copy()
+    limited = 0
+    for it in range(30):
+        x = x + (1e-5 if it % 5 == 4 else 3e-7) * rng.normal(size=x.shape)
+        dx = 2e-6 * rng.normal(size=x.shape)
+        c = 6e-5 if it % 3 == 0 else 1e-5  # the sheets toward each other
+        dx[n // 2:, 2] -= c
+        dx[:n // 2, 2] += c
+        t = eff.max_step(x, dx)
+        move, step = np.zeros(n), np.zeros(n)
+        mm = B.node_moves(x, eff.x_anchor, move)
+        sm = B.node_moves(dx, np.zeros_like(dx), step)
+        t_ref = B.ccd_kernel(x, dx, eff.ccd_nodes, eff.ccd_kinds, eff.s, 1.0, move, mm, eff.ccd_d,
+                             step, sm, np.zeros(len(eff.ccd_d)), np.zeros(n), 0)[0]
+        assert t == t_ref
+        limited += t < 1.0
+    assert 5 <= limited < 30

@@ -46,6 +46,7 @@ from seadeploy.physics.inflation.membrane.effects.contact import seabed_kernel
 from seadeploy.physics.inflation.membrane.proximity import (
     EE,
     PT,
+    _local_distance,
     accd_scratch,
     box_pairs,
     mesh_edges,
@@ -239,36 +240,47 @@ def barrier_kernel(x, nodes, kinds, dhats, dhat, kappa, g, w_out, n_out, k_out, 
 
 
 @njit(cache=True)
-def ccd_kernel(x, dx, nodes, kinds, s, t_max, move, move_max, d_ref, step, step_max):
-    """Smallest conservative time of impact of the pairs over the motion x -> x + t dx.
+def ccd_kernel(x, dx, nodes, kinds, s, t_max, move, move_max, d_ref, step, step_max, lb, move_lb,
+               n_lb):
+    """Smallest conservative time of impact of the pairs over the motion x -> x + t dx, and the
+    number of pairs whose bound ``lb`` holds at x.
 
     A pair that was ``d_ref`` apart at a reference state (negative: unknown; nodes moved
-    ``move`` from there, at most ``move_max``) and cannot close by (1 - s) of its distance bound
-    at x (:func:`_distance_bound`) within the motion (4 x its nodes' largest step ``step``, at
-    most ``step_max``, bounds ACCD's relative motion) is skipped without a distance evaluation.
+    ``move`` from there, at most ``move_max``) -- or, for the first ``n_lb`` pairs, at least
+    ``lb`` apart at the last call's positions (nodes moved ``move_lb`` since) -- and cannot
+    close by (1 - s) of its distance bound at x (:func:`_distance_bound`) within the motion (4 x
+    its nodes' largest step ``step``, at most ``step_max``, bounds ACCD's relative motion) is
+    skipped; the others get their distance (``lb``, then ACCD where the motion can close it).
     The pairs come in ascending ``d_ref``: past the first that the largest moves cannot bring
-    together, none can."""
+    together, none can (their ``lb`` is not updated: the count returned stops there)."""
     t = t_max
     X = np.empty((4, 3))
     D = np.empty((4, 3))
     Xt = np.empty((4, 3))
     w = np.empty(4)
     reach = 4.0 * step_max * t_max
-    for q in range(nodes.shape[0]):
+    n = nodes.shape[0]
+    for q in range(n):
         if d_ref[q] >= 0.0 and (1.0 - s) * (d_ref[q] - 2.0 * move_max) >= reach:
-            break
+            return t, q
         d_lo = _distance_bound(move, d_ref[q], nodes[q])
-        if d_lo > 0.0:
-            nq = nodes[q]
-            m = max(step[nq[0]], step[nq[1]], step[nq[2]], step[nq[3]])
-            if (1.0 - s) * d_lo >= 4.0 * m * t_max:
-                continue
+        if q < n_lb:
+            d_lo = max(d_lo, _distance_bound(move_lb, lb[q], nodes[q]))
+        nq = nodes[q]
+        m = max(step[nq[0]], step[nq[1]], step[nq[2]], step[nq[3]])
+        if d_lo > 0.0 and (1.0 - s) * d_lo >= 4.0 * m * t_max:
+            lb[q] = d_lo
+            continue
         for a in range(4):
             for i in range(3):
                 X[a, i] = x[nodes[q, a], i]
                 D[a, i] = dx[nodes[q, a], i]
+        d = _local_distance(X, kinds[q], w)[0]
+        lb[q] = d
+        if (1.0 - s) * d >= 4.0 * m * t_max:
+            continue
         t = min(t, accd_scratch(X, D, kinds[q], s, t, Xt, w))
-    return t
+    return t, n
 
 
 @njit(cache=True)
@@ -354,6 +366,8 @@ class EffectBarrierContact(MembraneEffect):
         self.lb, self.x_lb = np.zeros(0), np.zeros((n, 3))
         self._keys_sorted = np.zeros(0, np.int64)
         self._move, self._step, self._zero = np.zeros(n), np.zeros(n), np.zeros((n, 3))
+        self._move_lb = np.zeros(n)
+        self.ccd_lb, self.ccd_n_lb, self.x_ccd_lb = np.zeros(0), 0, np.zeros((n, 3))
         self.patch_keys, self.patch_dhat = np.zeros(0, np.int64), np.zeros(0)
         self._set(np.zeros((0, 4), np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64))
         if x_init_m is not None and exclude_m > 0.0:
@@ -431,6 +445,9 @@ class EffectBarrierContact(MembraneEffect):
         self.ccd_nodes, self.ccd_kinds, self.ccd_keys, self.ccd_d = (
             nodes[order], kinds[order], keys[order], d[order])
         self.x_anchor = x.copy()
+        # the CCD kernel's chain of distance bounds (as the barrier kernel's), none yet
+        self.ccd_lb, self.ccd_n_lb = np.zeros(len(nodes)), 0
+        self.x_ccd_lb = x.copy()
 
     def begin_step(self, x: np.ndarray) -> None:
         """Track the pairs within ``dhat + margin``. The CCD set holds every pair within
@@ -491,18 +508,25 @@ class EffectBarrierContact(MembraneEffect):
         if not self.lagged or _max_path(x, x, dx) >= R:
             nodes, kinds = self._pairs(x, dx, 1e-9, -1.0)[:2]
             x_ref, d_ref = x, np.full(len(nodes), -1.0)
+            lb, n_lb = np.zeros(len(nodes)), 0
         else:
             if _max_path(self.x_anchor, x, dx) >= R:  # re-anchor the set at x
                 self._anchor(x, *self._pairs(x, np.zeros_like(x), self.ccd_reach, self.ccd_reach))
             nodes, kinds = self.ccd_nodes, self.ccd_kinds
             x_ref, d_ref = self.x_anchor, self.ccd_d
+            lb, n_lb = self.ccd_lb, self.ccd_n_lb
         if not len(nodes):
             return 1.0
-        move, step = self._move, self._step
+        move, step, move_lb = self._move, self._step, self._move_lb
         move_max = node_moves(x, x_ref, move)
         step_max = node_moves(dx, self._zero, step)
-        t = float(ccd_kernel(x, dx, nodes, kinds, self.s, 1.0, move, move_max, d_ref, step,
-                             step_max))
+        node_moves(x, self.x_ccd_lb, move_lb)
+        t, n_lb = ccd_kernel(x, dx, nodes, kinds, self.s, 1.0, move, move_max, d_ref, step,
+                             step_max, lb, move_lb, n_lb)
+        if lb is self.ccd_lb:  # the anchored set's bounds now hold at x (the first n_lb)
+            self.ccd_n_lb = n_lb
+            self.x_ccd_lb[:] = x
+        t = float(t)
         self.n_ccd_limited += t < 1.0
         return t
 
