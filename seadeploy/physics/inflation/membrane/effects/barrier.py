@@ -284,13 +284,16 @@ def ccd_kernel(x, dx, nodes, kinds, s, t_max, move, move_max, d_ref, step, step_
 
 
 @njit(cache=True)
-def _distances(x, nodes, kinds, out):
-    """Distance of every pair at positions x."""
+def _distances(x, nodes, kinds, reach, move, d_ref, out):
+    """Distance at x of every pair that can be closer than ``reach`` (``d_ref`` its distance at
+    a reference state, the nodes moved ``move`` since: :func:`_distance_bound`); the others get
+    their bound (at least ``reach``) without an evaluation."""
     w = np.empty(4)
     nrm = np.empty(3)
     X = np.empty((4, 3))
     for q in range(nodes.shape[0]):
-        out[q] = pair_geometry(x, nodes[q], kinds[q], w, nrm, X)
+        b = _distance_bound(move, d_ref[q], nodes[q])
+        out[q] = b if b >= reach else pair_geometry(x, nodes[q], kinds[q], w, nrm, X)
 
 
 @njit(cache=True)
@@ -457,7 +460,8 @@ class EffectBarrierContact(MembraneEffect):
         if self.lagged and _max_path(self.x_anchor, x, np.zeros_like(x)) < 0.5 * (self.ccd_reach - reach):
             nodes, kinds, keys = self.ccd_nodes, self.ccd_kinds, self.ccd_keys
             d = np.empty(len(nodes))
-            _distances(x, nodes, kinds, d)
+            node_moves(x, self.x_anchor, self._move)
+            _distances(x, nodes, kinds, reach, self._move, self.ccd_d, d)  # exact where near
         else:
             nodes, kinds, keys, d = self._pairs(x, np.zeros_like(x), self.ccd_reach, self.ccd_reach)
             self._anchor(x, nodes, kinds, keys, d)
