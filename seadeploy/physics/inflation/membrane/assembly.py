@@ -228,19 +228,27 @@ def union_pattern(indptr, indices, rows, cols):
     pos_old = np.empty(indices.shape[0], np.int64)
     q = 0
     for j in range(n):
-        seg = np.sort(bucket[start[j]:start[j + 1]])
+        s0, s1 = start[j], start[j + 1]
+        # the column's new rows, sorted in place (few: insertion sort, no temporary array)
+        for t in range(s0 + 1, s1):
+            v = bucket[t]
+            u = t - 1
+            while u >= s0 and bucket[u] > v:
+                bucket[u + 1] = bucket[u]
+                u -= 1
+            bucket[u + 1] = v
         a, a1 = indptr[j], indptr[j + 1]
-        k, m = 0, seg.shape[0]
+        k, m = s0, s1
         while a < a1 or k < m:
-            if k < m and (a >= a1 or seg[k] < indices[a]):
-                v = seg[k]
+            if k < m and (a >= a1 or bucket[k] < indices[a]):
+                v = bucket[k]
             else:
                 v = indices[a]
                 pos_old[a] = q
                 a += 1
             out_idx[q] = v
             q += 1
-            while k < m and seg[k] == v:
+            while k < m and bucket[k] == v:
                 k += 1
         out_ptr[j + 1] = q
     pos_new = np.empty(E, np.int64)
