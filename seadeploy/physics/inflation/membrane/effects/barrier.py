@@ -365,6 +365,7 @@ class EffectBarrierContact(MembraneEffect):
         self.min_distance_m = math.inf
         self.n_ccd_limited = 0
         self._raw = np.zeros((4096, 2), np.int64)
+        self._pairs_found = 0
         self.d_start = np.zeros(0)
         self.lb, self.x_lb = np.zeros(0), np.zeros((n, 3))
         self._keys_sorted = np.zeros(0, np.int64)
@@ -424,7 +425,8 @@ class EffectBarrierContact(MembraneEffect):
         _boxes(bx, self.node_idx, dx, pad, lo_n, hi_n)
         _boxes(bx, self.tris, dx, 0.0, lo_t, hi_t)
         _boxes(bx, self.edges, dx, 0.5 * pad, lo_e, hi_e)
-        cap = max(256, len(self.nodes))
+        # sized from the last search's count: a search that overflows is run again in full
+        cap = max(256, len(self.nodes), self._pairs_found + self._pairs_found // 4)
         while True:
             out_nodes = np.empty((cap, 4), np.int64)
             out_kind = np.empty(cap, np.int64)
@@ -439,6 +441,8 @@ class EffectBarrierContact(MembraneEffect):
                               self.patch_keys, patches_only, out_nodes,
                               out_kind, out_key, out_d, cnt, len(self.tris), len(self.edges), n)
             if cnt <= cap:
+                if not patches_only:
+                    self._pairs_found = cnt
                 return out_nodes[:cnt], out_kind[:cnt], out_key[:cnt], out_d[:cnt]
             cap = 2 * cnt
 
