@@ -353,7 +353,11 @@ class EffectBarrierContact(MembraneEffect):
         self.kappa = kappa_N_per_m
         self.dhat = dhat_m
         self.margin = 4.0 * dhat_m if margin_m is None else margin_m
-        self.ccd_reach = 2.0 * (dhat_m + self.margin)
+        # the CCD set reaches 3x as far as the tracked pairs: its anchor holds while no node has
+        # moved (ccd_reach - tracked reach) / 2 from it. On the seed tube at 4.5 mm, 2x searched
+        # the whole mesh 1.7x as often (1764 searches against 1024) and 4x made each search and
+        # the CCD set dearer than the searches it saved (wall 129 / 118 / 131 s, two at a time)
+        self.ccd_reach = 3.0 * (dhat_m + self.margin)
         self.ccd_nodes, self.ccd_kinds = np.zeros((0, 4), np.int64), np.zeros(0, np.int64)
         self.ccd_keys = np.zeros(0, np.int64)
         self.ccd_d = np.zeros(0)
