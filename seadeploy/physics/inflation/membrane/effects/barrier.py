@@ -474,7 +474,7 @@ class EffectBarrierContact(MembraneEffect):
             nodes, kinds, keys, d = self._pairs(x, np.zeros_like(x), self.ccd_reach, self.ccd_reach)
             self._anchor(x, nodes, kinds, keys, d)
         near = d < reach
-        # in ascending distance (the CCD kernel stops at the first pair no move can bring close)
+        # in ascending distance (the order the barrier kernel sums them in)
         order = np.argsort(d[near], kind="stable")
         self._set(nodes[near][order], kinds[near][order], keys[near][order])
         self.d_start = d[near][order]
