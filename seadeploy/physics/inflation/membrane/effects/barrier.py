@@ -29,8 +29,9 @@ push at the same share of its reach).
 
 Pairs are tracked over a step as in the penalty contact: candidates within
 ``dhat + margin`` at the step's start (so the tangent's pattern stays fixed),
-evaluated exactly at every iterate; a step ending with an untracked pair within
-``dhat`` is rejected (the driver cuts it).
+evaluated exactly at every iterate that a lower bound of their distance (carried from
+their last evaluation by the nodes' moves since) does not keep beyond reach; a step
+ending with an untracked pair within ``dhat`` is rejected (the driver cuts it).
 """
 
 from __future__ import annotations
@@ -205,8 +206,8 @@ def barrier_kernel(x, nodes, kinds, dhats, dhat, kappa, g, w_out, n_out, k_out, 
     beyond its reach carries nothing and is not evaluated (``k_out`` 0); ``lb`` is updated to
     the bound at x (the distance, where evaluated). The chain starts from the distances at the
     step's start; between Newton iterates the nodes move little, so most pairs are not
-    evaluated again (bounded from the step's start alone, the pairs of layers pressed together
-    all were, once any node had moved their gap's worth)."""
+    evaluated again (with bounds from the step's start alone, every pair of two layers pressed
+    together was evaluated at every iterate once their nodes had moved the gap's worth)."""
     energy = 0.0
     dmin = math.inf
     w = np.empty(4)
