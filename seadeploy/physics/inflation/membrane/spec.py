@@ -64,7 +64,8 @@ class InflationMembraneSpec(FrozenSpec):
                            "chambers), each pair within half its initial gap. Without it those "
                            "sheets can cross while folded (penetrated_faces counts it) and "
                            "uncross as the chamber fills; with it the folded phase takes ~1.6x "
-                           "the Newton iterations and a run ~2x the wall time")
+                           "the Newton iterations (a whole run ~1.4x) and a run ~1.7-2x the "
+                           "wall time")
     layer_gap_m: PositiveFloat = Field(1.0e-3, description="Z-fold layer spacing in the packed state (m)")
     lens_m: PositiveFloat = Field(
         2.0e-4, description="initial opening between the two sheets of each chamber (m)")
