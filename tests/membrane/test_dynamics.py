@@ -235,6 +235,36 @@ def test_explicit_tier_agrees_with_implicit_and_refuses_unstable_step():
                                                              dt_s=1e-4))
 
 
+def test_explicit_tier_records_the_chamber_series_of_the_states_it_integrates():
+    """The explicit tier's history and recorder frames are the implicit runner's: per chamber,
+    pressure and volume at the same state and time. Each sample obeys the fluid law with the
+    mass pumped by its time, V = (m0 + rho Q t) / rho e^{-p/K} (seed eq. 2.15), and its volume is
+    the chamber's own, from the recorded mesh."""
+    mesh = _mesh(segments=(0.015,))
+    rec = RecorderMemory()
+    spec = InflationMembraneSpec(element_size_m=ES, stop_when_deployed=False, integrator="explicit",
+                                 dt_s=5e-7, record_interval_s=1e-3)
+    r = _run(mesh, t_end_s=0.005, spec=spec, recorder=rec)
+    assert r.failure is None
+    h = r.history
+    assert h.pressure_Pa.shape == h.volume_m3.shape == (len(h.time_s), 1)
+    assert len(h.time_s) == 6 and h.time_s[0] == 0.0 and h.time_s[-1] == pytest.approx(0.005)
+    c = InflationConditions(on_seabed=False)
+    rho, K = c.water_density_kgpm3, c.water_bulk_modulus_Pa
+    m0 = _volume(mesh, mesh.x0_m) * rho
+    law_v = (m0 + rho * Q * h.time_s) / rho * np.exp(-h.pressure_Pa[:, 0] / K)
+    assert np.allclose(h.volume_m3[:, 0], law_v, rtol=1e-9)
+    assert h.volume_m3[-1, 0] == pytest.approx(r.final_volume_m3, rel=1e-12)
+    frames = rec.entries["world/inflation/membrane"]
+    assert len(frames) == len(h.time_s)
+    x_last = frames[-1][2][0]  # the last frame's vertices
+    assert _volume(mesh, x_last) == pytest.approx(h.volume_m3[-1, 0], rel=1e-12)
+    t, p = rec.scalars("plots/inflation/pressure_pa/group_0")
+    assert np.allclose(t, h.time_s) and np.allclose(p, h.pressure_Pa[:, 0])
+    ends = [np.mean(x_last[mesh.node_sets[k]], axis=0) for k in ("inlet_end", "far_end")]
+    assert r.extension_m == pytest.approx(float(np.linalg.norm(ends[1] - ends[0])), rel=1e-12)
+
+
 def test_energy_balance_when_pressurising_a_closed_chamber():
     """Pressure work int p dV (trapezoid) = strain + kinetic energy + drag dissipation: the
     residual (quadrature + BDF2 numerical dissipation) falls as the step is refined and is

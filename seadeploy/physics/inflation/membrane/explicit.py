@@ -6,8 +6,9 @@ volume (``p = K ln(V'/V)``, seed eq. 2.15, or the gas laws). The film mass may
 be scaled (``mass_scaling``) to lift the stable step ``dt <= L_e / c``,
 ``c = sqrt(E / (rho (1 - nu^2)))`` (REFERENCE §3); the fluid's own stiffness
 ``K |dV/dx|^2 / V`` is checked too. A step beyond the estimate is refused
-before anything runs. Tied node pairs move as one; ties release as in the
-implicit runner. No Newton, no linear solves: cheap steps, many of them.
+before anything runs. Tied node pairs move as one; ties release, and the tube counts as
+deployed, as in the implicit runner (:mod:`.hold`), and its history and recorder frames are
+the implicit runner's. No Newton, no linear solves: cheap steps, many of them.
 """
 
 from __future__ import annotations
@@ -21,8 +22,11 @@ from seadeploy.physics.inflation.base import ChamberHistory, InflationResult
 from seadeploy.physics.inflation.membrane.builder import build_topology
 from seadeploy.physics.inflation.membrane.effects.base import EffectContext
 from seadeploy.physics.inflation.membrane.energy import membrane_eval
+from seadeploy.physics.inflation.membrane.hold import SustainedCondition, deploy_state
 from seadeploy.physics.inflation.membrane.penetration import penetrated_faces
+from seadeploy.physics.inflation.membrane.recording import record_frame
 from seadeploy.physics.inflation.membrane.volume import (
+    chamber_volumes,
     group_centroids,
     group_volume_grads,
     group_volumes,
@@ -91,18 +95,37 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
     if dt > dt_crit:
         raise ValueError(f"explicit step dt_s = {dt:.3g} s exceeds the stable estimate {dt_crit:.3g} s; "
                          f"lower dt_s or raise mass_scaling (x{(dt / dt_crit) ** 2:.3g} would do)")
-    ch_mass = vol * fl.rho_kgpm3
-    mass_g = ch_mass.copy()
+    if setup.initial_fluid_mass_kg is not None:  # per chamber, as in the implicit runner
+        mass_g = np.zeros(topo.n_groups)
+        np.add.at(mass_g, topo.chamber_group, np.asarray(setup.initial_fluid_mass_kg, float))
+        if np.any(mass_g <= 0.0):
+            raise ValueError("the explicit tier needs fluid in every chamber (initial_fluid_mass_kg "
+                             "> 0): an empty chamber has no explicit pressure")
+    else:
+        mass_g = vol * fl.rho_kgpm3  # chambers hold their initial volume at ambient pressure
     m_initial = float(np.sum(mass_g))
     pumped = 0.0
     leaked = 0.0
     leak = [e for e in eff if e.effect.value == "leakage"]
     tie_times = []
-    over_since: dict = {}
+    # ties and deployment judged as in the implicit runner: the clip yields to a sustained load
+    # (the explicit pressure rings in the fluid's own mode, microseconds), not to a spike
+    ties_hold = SustainedCondition(spec.tie_release_hold_s)
+    deploy_hold = SustainedCondition(spec.tie_release_hold_s)
     t = 0.0
     steps = 0
     node_dof = topo.node_dof
-    hist_t, hist_p = [0.0], [np.zeros(topo.n_groups)]
+    hist_t, hist_p, hist_v = [], [], []
+    next_rec = 0.0
+    length_m = mesh.length_m
+    unfolded_t = None
+
+    def frame(tt, xx, pp, vv):
+        """History (per chamber) and recorder frame (per group) of the state at ``tt``."""
+        hist_t.append(tt)
+        hist_p.append(pp[topo.chamber_group].copy())
+        hist_v.append(chamber_volumes(mesh, xx))
+        record_frame(recorder, entity, tt, xx, tris, pp, vv)
     failure = None
     deployed = False
     deploy_t = None
@@ -124,6 +147,12 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
     while t < t_end_s - 1e-15 and steps < spec.max_steps:
         vol, origin = vols(x, topo.tri_group, topo.n_groups)
         p = pressures(mass_g, vol)
+        if t >= next_rec - 1e-12:
+            frame(t, x, p, vol)
+            next_rec += spec.record_interval_s
+        if length_m is not None and unfolded_t is None and (
+                mesh.extension_m(x) >= spec.unfolded_fraction * length_m):
+            unfolded_t = t
         if p_prev is not None:
             work_p += float(np.sum(0.5 * (p_prev + p) * (vol - vol_prev)))
         stored = float(np.sum(fl.stored_energy_J(mass_g, p)))
@@ -180,16 +209,11 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
         rel = False
         routed = mesh.ties_routed(x, topo.held, spec.tie_release_angle_deg)
         for k, (ca, _cb) in enumerate(mesh.tie_chambers):
-            if new_held[k] and (p[topo.chamber_group[ca]] >= setup.tie_release_Pa or routed[k]):
-                # as in the implicit runner: the clip yields to a sustained load (the explicit
-                # pressure rings in the fluid's own mode, microseconds), not to a spike
-                over_since.setdefault(k, t - dt)
-                if t - over_since[k] >= spec.tie_release_hold_s - 1e-12:
-                    new_held[k] = False
-                    rel = True
-                    tie_times.append(t)
-            else:
-                over_since.pop(k, None)
+            if new_held[k] and ties_hold.update(
+                    k, bool(p[topo.chamber_group[ca]] >= setup.tie_release_Pa or routed[k]), t, dt):
+                new_held[k] = False
+                rel = True
+                tie_times.append(t)
         p_prev, vol_prev = p, vol
         if rel:
             # this step's work on the chambers as they were; the merged ones start afresh at x
@@ -210,17 +234,17 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
             p_new = pressures(mass_g, v_new)
             merge_J -= float(np.sum(fl.stored_energy_J(mass_g, p_new)))
             p_prev, vol_prev = p_new, v_new
-        elif not deployed and all(not h for h in topo.held) and p[topo.chamber_group[setup.inlet_chamber]] >= deploy_p:
+        if deploy_hold.update("deploy", not deployed and not rel and deploy_state(
+                topo.held, p, vol, deploy_p, setup.deploy_volume_m3), t, dt):
             deployed = True
             deploy_t = t
             if spec.stop_when_deployed:
                 break
-        if steps % max(1, int(spec.record_interval_s / dt)) == 0:
-            hist_t.append(t)
-            hist_p.append(p[topo.chamber_group].copy() if False else p.copy())
     if failure is not None:
         deployed = False
     vol, _ = vols(x, topo.tri_group, topo.n_groups)
+    if np.all(np.isfinite(x)) and (not hist_t or hist_t[-1] < t):
+        frame(t, x, pressures(mass_g, vol), vol)
     # the balance at the last state whose forces were evaluated (x(n), its kinetic energy above;
     # the drag of its last step left out with it)
     if steps:
@@ -242,9 +266,9 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
         energy_balance_rel_error=energy_err, fluid_energy_balance_rel_error=fluid_err,
         peak_pressure_Pa=peak,
         sensor_positions_m=mesh.set_positions(x),
-        history=ChamberHistory(np.asarray(hist_t), np.asarray([h[:1] for h in hist_p]),
-                               np.zeros((len(hist_t), 1))),
-        effect_cost_s=dict(eff.cost_s), penetrated_faces=penetrated_faces(x, mesh.triangles))
+        history=ChamberHistory(np.asarray(hist_t), np.asarray(hist_p), np.asarray(hist_v)),
+        effect_cost_s=dict(eff.cost_s), penetrated_faces=penetrated_faces(x, mesh.triangles),
+        extension_m=mesh.extension_m(x), unfolded_time_s=unfolded_t)
     res.diagnostics = {"steps": steps, "dt_s": dt, "dt_crit_s": dt_crit, "final_x_m": x,
                        "n_elements": len(tris), "pressure_work_J": work_p,
                        "strain_energy_J": (e_strain - e_strain0) if steps else 0.0,

@@ -76,6 +76,21 @@ class MembraneMesh:
         o = np.mean(x[self.node_sets[self.origin_set]], axis=0) if self.origin_set else np.zeros(3)
         return [(np.mean(x[i], axis=0) - o).tolist() for i in self.node_sets.values()]
 
+    @property
+    def length_m(self) -> float | None:
+        """Rest length of a tube (its extent along x), None without both end sets."""
+        if "inlet_end" not in self.node_sets or "far_end" not in self.node_sets:
+            return None
+        return float(np.ptp(self.rest_m[:, 0]))
+
+    def extension_m(self, x: np.ndarray) -> float | None:
+        """Distance from the inlet end's centroid to the far end's at ``x`` (None without both
+        end sets): a tube has unfolded once it nears its length."""
+        if self.length_m is None:
+            return None
+        a = np.mean(x[self.node_sets["inlet_end"]], axis=0)
+        return float(np.linalg.norm(np.mean(x[self.node_sets["far_end"]], axis=0) - a))
+
     def fold_angles_deg(self, x: np.ndarray) -> np.ndarray:
         """Angle at each fold tie between the segment before it and the one after (deg; 0 in a
         straight line, 180 folded back), the segments taken as the chords between consecutive

@@ -31,6 +31,7 @@ from seadeploy.physics.inflation.membrane.effects import (
     EffectSet,
 )
 from seadeploy.physics.inflation.membrane.fluid import FluidLaw, air_density_kgpm3
+from seadeploy.physics.inflation.membrane.hold import SustainedCondition, deploy_state
 from seadeploy.physics.inflation.membrane.integrators import (
     ImplicitIntegrator,
     MembraneState,
@@ -39,7 +40,9 @@ from seadeploy.physics.inflation.membrane.integrators import (
 from seadeploy.physics.inflation.membrane.linsolve import blas_pinned
 from seadeploy.physics.inflation.membrane.mesh import MembraneMesh
 from seadeploy.physics.inflation.membrane.penetration import penetrated_faces
+from seadeploy.physics.inflation.membrane.recording import record_frame
 from seadeploy.physics.inflation.membrane.spec import InflationMembraneSpec
+from seadeploy.physics.inflation.membrane.volume import chamber_volumes
 
 __all__ = ["run_inflation", "build_effects", "make_fluid", "SUPPORTED_EFFECTS", "RunSetup"]
 
@@ -146,11 +149,6 @@ def build_effects(names: frozenset, model, cond: InflationConditions, spec: Infl
     return EffectSet(out)
 
 
-def _path(entity: str, *parts: str) -> str:
-    base = entity.replace("world", "plots", 1) if entity.startswith("world") else entity
-    return "/".join((base,) + parts)
-
-
 def run_inflation(mesh: MembraneMesh, film: FilmSpec, cond: InflationConditions, inflow, *,
                   effects: frozenset, spec: InflationMembraneSpec, t_end_s: float, fluid: str = "water",
                   setup: RunSetup = RunSetup(), recorder=None, entity: str = "world/inflation",
@@ -238,17 +236,11 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
     next_rec = 0.0
     vol_prev = integ.volumes(x0)
     cooldown = False
-    over_since: dict = {}
-    taut_since = None
-    _record(recorder, entity, st, integ, mesh, force=True)
+    ties_hold = SustainedCondition(spec.tie_release_hold_s)  # per tie: its release load
+    deploy_hold = SustainedCondition(spec.tie_release_hold_s)  # the whole tube's deploy state
+    _record(recorder, entity, st, integ, mesh)
     next_rec += spec.record_interval_s
-    ends = (mesh.node_sets.get("inlet_end"), mesh.node_sets.get("far_end"))
-    ends = ends if ends[0] is not None and ends[1] is not None else None
-    length_m = float(np.ptp(mesh.rest_m[:, 0])) if ends is not None else 0.0
-
-    def reach_m(x):
-        return float(np.linalg.norm(np.mean(x[ends[1]], axis=0) - np.mean(x[ends[0]], axis=0)))
-
+    length_m = mesh.length_m
     unfolded_t = None
     while st.t_s < t_end_s - 1e-12 and steps < spec.max_steps:
         h = min(dt, t_end_s - st.t_s)
@@ -319,16 +311,13 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
         for k, (a, _b) in enumerate(mesh.tie_chambers):
             if new_held[k] and not cooldown:
                 ga = topo.chamber_group[a]
-                # upstream gauge (TubeSpec), or the upstream fold opened (angle routing)
-                if st.pressure_Pa[ga] >= setup.tie_release_Pa or routed[k]:
-                    over_since.setdefault(k, st.t_s - h)
-                    # the clip yields to a sustained load, not to a transient spike
-                    if st.t_s - over_since[k] >= spec.tie_release_hold_s - 1e-12:
-                        new_held[k] = False
-                        released = True
-                        tie_times.append(st.t_s)
-                else:
-                    over_since.pop(k, None)
+                # upstream gauge (TubeSpec), or the upstream fold opened (angle routing); the
+                # clip yields to a sustained load, not to a transient spike
+                loaded = bool(st.pressure_Pa[ga] >= setup.tie_release_Pa or routed[k])
+                if ties_hold.update(k, loaded, st.t_s, h):
+                    new_held[k] = False
+                    released = True
+                    tie_times.append(st.t_s)
         if released:
             old_cg = topo.chamber_group.copy()
             old_mass = st.mass_kg.copy()
@@ -354,17 +343,12 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
                                st.dt_prev)
         cooldown = released
         inlet_g = topo.chamber_group[setup.inlet_chamber]
-        if (not deployed and not released and all(not hh for hh in st.held)
-                and float(np.min(st.pressure_Pa)) >= deploy_p
-                and (setup.deploy_volume_m3 is None or float(np.sum(vol_prev)) >= setup.deploy_volume_m3)):
-            # deployed once the whole tube holds the pressure (sustained, as for the ties)
-            taut_since = st.t_s - h if taut_since is None else taut_since
-            if st.t_s - taut_since >= spec.tie_release_hold_s - 1e-12:
-                deployed = True
-                deploy_t = st.t_s
-        else:
-            taut_since = None
-        if ends is not None and unfolded_t is None and reach_m(st.x) >= spec.unfolded_fraction * length_m:
+        # deployed once the whole tube holds the pressure (sustained, as for the ties)
+        if deploy_hold.update("deploy", not deployed and not released and deploy_state(
+                st.held, st.pressure_Pa, vol_prev, deploy_p, setup.deploy_volume_m3), st.t_s, h):
+            deployed = True
+            deploy_t = st.t_s
+        if length_m is not None and unfolded_t is None and mesh.extension_m(st.x) >= spec.unfolded_fraction * length_m:
             unfolded_t = st.t_s
         ch_v = _chamber_volumes(integ, st.x)
         hist_t.append(st.t_s)
@@ -404,7 +388,7 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
         peak_pressure_Pa=peak_p, sensor_positions_m=sensors,
         history=ChamberHistory(np.asarray(hist_t), hp, np.asarray(hist_v)),
         effect_cost_s=dict(eff.cost_s), penetrated_faces=penetrated_faces(st.x, mesh.triangles),
-        extension_m=reach_m(st.x) if ends is not None else None, unfolded_time_s=unfolded_t)
+        extension_m=mesh.extension_m(st.x), unfolded_time_s=unfolded_t)
     analyses = getattr(integ.solver, "n_analyse", integ.solver.n_factor)
     result.diagnostics = {"steps": steps, "linear_solves": integ.stats.linear_solves,
                           "linear_solve_s": integ.solver.time_s,
@@ -430,7 +414,7 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
             result.diagnostics["contact_min_gap_m"] = e.min_distance_m
             result.diagnostics["contact_ccd_limited_steps"] = e.n_ccd_limited
     if recorder is not None:
-        _record(recorder, entity, st, integ, mesh, force=True)
+        _record(recorder, entity, st, integ, mesh)
     return result
 
 
@@ -438,27 +422,13 @@ def _chamber_volumes(integ: ImplicitIntegrator, x: np.ndarray) -> np.ndarray:
     """Volume of each chamber: its control volume's where each chamber is one (tie flow
     ``orifice``: exact, released ties capped), else its own triangles' about their centroid
     (exact while its ties hold; an approximation of the share of a merged group after release)."""
-    from seadeploy.physics.inflation.membrane.volume import group_centroids, group_volumes
-
     topo = integ.topo
     if integ.tie_flow == "orifice" and topo.n_groups == len(topo.chamber_group):
         return integ.volumes(x)[topo.chamber_group]
-    mesh = integ.model.mesh
-    nch = max(mesh.n_chambers, 1)
-    o = np.zeros((nch, 3))
-    tri_ch = np.maximum(mesh.chamber, 0).astype(np.int64)
-    group_centroids(x, mesh.triangles, tri_ch, nch, o)
-    v = np.zeros(nch)
-    group_volumes(x, mesh.triangles, tri_ch, o, v)
-    return v
+    return chamber_volumes(integ.model.mesh, x)
 
 
-def _record(recorder, entity, st, integ, mesh, force=False):
-    if recorder is None:
-        return
-    recorder.set_time(st.t_s)
-    recorder.mesh(f"{entity}/membrane", st.x, mesh.triangles)
-    vols = integ.volumes(st.x)
-    for k in range(len(st.pressure_Pa)):
-        recorder.scalar(_path(entity, "pressure_pa", f"group_{k}"), float(st.pressure_Pa[k]))
-        recorder.scalar(_path(entity, "volume_m3", f"group_{k}"), float(vols[k]))
+def _record(recorder, entity, st, integ, mesh):
+    if recorder is not None:
+        record_frame(recorder, entity, st.t_s, st.x, mesh.triangles, st.pressure_Pa,
+                     integ.volumes(st.x))

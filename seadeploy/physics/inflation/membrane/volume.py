@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["group_centroids", "group_volumes", "group_volume_grads", "group_volume_grads_each",
+__all__ = ["chamber_volumes", "group_centroids", "group_volumes", "group_volume_grads", "group_volume_grads_each",
            "add_pressure_hessian",
            "group_z_moments"]
 
@@ -150,3 +150,16 @@ def group_z_moments(x, tris, tri_group, origin, out):
         a0, a1, a2, b0, b1, b2, c0, c1, c2 = _corners(x, tris, e, origin[g])
         v = _tet_volume(a0, a1, a2, b0, b1, b2, c0, c1, c2)
         out[g] += v * (a2 + b2 + c2) / 4.0
+
+
+def chamber_volumes(mesh, x: np.ndarray) -> np.ndarray:
+    """Volume of each chamber of ``mesh`` at ``x``: its own triangles' about their centroid
+    (exact while its ties hold; an approximation of a chamber's share of a merged group after
+    its tie released)."""
+    nch = max(mesh.n_chambers, 1)
+    o = np.zeros((nch, 3))
+    tri_ch = np.maximum(mesh.chamber, 0).astype(np.int64)
+    group_centroids(x, mesh.triangles, tri_ch, nch, o)
+    v = np.zeros(nch)
+    group_volumes(x, mesh.triangles, tri_ch, o, v)
+    return v
