@@ -126,9 +126,9 @@ def test_an_inflation_run_is_the_same_with_either_ldl():
     assert len(a.tie_release_times_s) == len(b.tie_release_times_s) == 1
     assert a.tie_release_times_s == pytest.approx(b.tie_release_times_s, abs=1e-3)
     assert math.isclose(a.final_volume_m3, b.final_volume_m3, rel_tol=1e-5)
-    # 0.2 Pa of gauge pressure here, converged by Newton to its 1 Pa tolerance: the two agree
-    # far inside it
-    assert abs(a.final_pressure_Pa - b.final_pressure_Pa) < 0.05
+    # ~1 Pa of gauge pressure here, each converged by Newton to within its 1 Pa tolerance of the
+    # step's solution: they agree to twice that (where no convergence test tips, far inside it)
+    assert abs(a.final_pressure_Pa - b.final_pressure_Pa) < 2.0 * spec.newton_pressure_tol_Pa
     assert b.diagnostics["linear_fallbacks"] == 0
     # QDLDL orders at every analysis; the block solver keeps its ordering across some
     assert a.diagnostics["linear_orderings"] == a.diagnostics["linear_analyses"]

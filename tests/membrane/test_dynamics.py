@@ -207,6 +207,21 @@ def test_hard_cases_stay_stable(case):
     assert r.final_volume_m3 == pytest.approx(law_v, rel=1e-9)
 
 
+def test_newton_converges_far_below_its_default_tolerance_on_the_folded_slack_film():
+    """The folded, slack, wrinkling film in contact under water: Newton takes the first steps to
+    1e-9 of the force scale and 1e-4 Pa, no cut (Newton near its solution is quadratic, so a
+    tolerance is a cost, not a wall). A residual that jumps -- the relaxed law's stress at nearly
+    isotropic strain in its smoothing band depending on the principal direction did -- stalls
+    Newton at ~4e-5 here, whatever the iterations."""
+    spec = InflationMembraneSpec(element_size_m=ES, newton_force_rtol=1e-9,
+                                 newton_pressure_tol_Pa=1e-4, newton_max_iter=40, dt_min_s=2e-3,
+                                 stop_when_deployed=False)
+    r = _run(_mesh(segments=(0.02, 0.02), fold=True), spec=spec, t_end_s=0.05,
+             effects=UNDERWATER | {E.CONTACT})
+    assert r.failure is None and r.step_cuts == 0
+    assert r.mass_balance_rel_error < 1e-9
+
+
 def test_recorder_gets_mesh_frames_and_chamber_series():
     """The recorder receives membrane mesh frames and per-group pressure and volume series."""
     rec = RecorderMemory()

@@ -72,6 +72,24 @@ def test_gradient_and_hessian_match_finite_differences(law, case):
     assert np.linalg.eigvalsh(H).min() >= -1e-10 * np.abs(H).max()
 
 
+@pytest.mark.parametrize("e", [0.0, 4e-7, -4e-7, 9e-7])
+def test_relaxed_stress_is_continuous_through_isotropic_strain_in_the_smoothing_band(e):
+    """An isotropic function of the principal strains is differentiable in the strain tensor
+    only if W1 = W2 where e1 = e2 (the principal directions are arbitrary there). In the
+    smoothing band (|e| < delta = 1e-6) the relaxed law meets this, so the force and the tangent
+    of a nearly isotropic stretch do not depend on the direction it is taken in. (The band's
+    first term smoothed in e1 instead of (1 + nu) e1 breaks it: W1 - W2 is then E delta nu /
+    (4 (1 + nu)) at e = 0, the force jumps by up to half its size here, and Newton stalls at
+    that level instead of converging.)"""
+    lam = np.sqrt(1.0 + 2.0 * e)
+    out = [_eval(_stretch(lam, lam * (1.0 + 1e-10), theta=th), en.LAW_SVK_TF, 2, delta=1e-6)
+           for th in (0.0, 0.7, 1.3)]
+    g0, H0 = out[0][1], out[0][2]
+    for _, g, H in out[1:]:
+        assert np.abs(g - g0).max() < 1e-3 * np.abs(g0).max()
+        assert np.abs(H - H0).max() < 1e-3 * np.abs(H0).max()
+
+
 def test_projected_hessian_is_psd_under_compression():
     """Compression carried by plain SVK: the exact Hessian is indefinite, the projected one PSD."""
     x = _stretch(0.99, 0.985, z=1e-3)

@@ -24,7 +24,13 @@ Laws (chosen by an integer code, each its own function):
   ``s(x) = max(0, x)^2`` -- taut (both terms), wrinkled (``e2 < -nu e1``: the
   uniaxial energy ``E e1^2 / 2``), slack (``e1 <= 0``: zero). ``s`` is smoothed
   over ``|x| < delta`` by a cubic whose derivative (the stress) interpolates
-  quadratically, as the seed prescribes, so Newton sees a C2 energy.
+  quadratically, as the seed prescribes, so Newton sees a C2 energy. The first term
+  is smoothed as ``s((1 + nu) e1) / (1 + nu)^2`` (the same ``E e1^2 / 2`` outside
+  the band): then ``W1 = W2`` and ``W11 = W22`` wherever ``e1 = e2``, the condition
+  for a function of the principal strains to be C2 in the strain tensor. Smoothed
+  in ``e1`` itself, the stress of a nearly isotropic strain in the band would
+  depend on the (arbitrary) principal direction -- a jump Newton cannot converge
+  through.
 * ``LAW_NH`` incompressible neo-Hookean (seed eq. 2.9),
   ``W = mu/2 (c1 + c2 + 1/(c1 c2) - 3)``, ``mu = E/3``, ``c = 1 + 2e``.
 * ``LAW_NH_TF`` the same relaxed: wrinkled when ``c2 < c1^-1/2`` (the energetic
@@ -112,9 +118,13 @@ def _smooth_sq(x, delta):
 
 @njit(cache=True)
 def _w_svk_tf(e1, e2, E, nu, delta):
-    """Relaxed isotropic SVK in principal Green strains (e1 >= e2)."""
+    """Relaxed isotropic SVK in principal Green strains (e1 >= e2); the first term smoothed in
+    (1 + nu) e1, so that the smoothed law stays symmetric across e1 = e2 (module docstring)."""
     eb = E / (1.0 - nu * nu)
-    s1, ds1, dds1 = _smooth_sq(e1, delta)
+    a = 1.0 + nu
+    s1, ds1, dds1 = _smooth_sq(a * e1, delta)
+    s1 /= a * a
+    ds1 /= a
     x = e2 + nu * e1
     s2, ds2, dds2 = _smooth_sq(x, delta)
     W = 0.5 * E * s1 + 0.5 * eb * s2
