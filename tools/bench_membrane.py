@@ -96,7 +96,7 @@ def bench_seed(t_end_s: float, element_size_m: float, linear_solver: str | None 
           f"failure {r.failure}")
     print(f"steps {d['steps']}, Newton {r.newton_iterations}, cuts {r.step_cuts}, "
           f"linear solve {d['linear_solve_s']:.2f} s ({d['linear_analyses']} analyses, "
-          f"{d['linear_orderings']} orderings), mass err {r.mass_balance_rel_error:.2e}, "
+          f"{d['linear_orderings']} orderings, {d['contact_patterns']} contact patterns), mass err {r.mass_balance_rel_error:.2e}, "
           f"energy err {r.energy_balance_rel_error:.3g}")
     print(f"far end {r.extension_m:.4f} m from the inlet, unfolded at {r.unfolded_time_s}, "
           f"penetrated faces {r.penetrated_faces}")

@@ -135,6 +135,7 @@ class ImplicitIntegrator:
         self._block_of: list = []  # per coupling: its pairs' node-pair blocks (P, 16)
         self._coupled: list = []  # per coupling: the node quadruples the block maps are for
         self._uk = None
+        self.n_patterns = 0  # contact union patterns built (each a new analysis of the factor)
         self.hydro = next((e for e in effects if hasattr(e, "bind")), None)
 
     # topology ---------------------------------------------------------------------
@@ -318,6 +319,7 @@ class ImplicitIntegrator:
             # each new union is a new analysis of the factor); a new step starts from its pairs
             if self._uk is not None and self._union_token == self._step_token:
                 uk = np.union1d(uk, self._uk)
+            self.n_patterns += 1
             self._build_pattern(uk)
             pos = np.searchsorted(self._uk, nk)
         # pair p's node pair (a, b) is block block_of[p, 4 a + b] of the union's ``_blockpos``

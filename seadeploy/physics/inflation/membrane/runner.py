@@ -396,6 +396,7 @@ def _run(mesh, film, cond, inflow, *, effects, spec, t_end_s, fluid, setup, reco
                           # fresh fill-reducing orderings (the block solver keeps one across
                           # patterns while the fill stays close; the others order every analysis)
                           "linear_orderings": getattr(integ.solver, "n_order", analyses),
+                          "contact_patterns": integ.n_patterns,
                           "linear_fallbacks": getattr(integ.solver, "n_fallback", 0), "pumped_kg": pumped,
                           "leaked_kg": leaked, "initial_mass_kg": m_initial,
                           "vented_in_kg": vented_kg,
