@@ -86,7 +86,7 @@ class MembraneMesh:
     def extension_m(self, x: np.ndarray) -> float | None:
         """Distance from the inlet end's centroid to the far end's at ``x`` (None without both
         end sets): a tube has unfolded once it nears its length."""
-        if self.length_m is None:
+        if "inlet_end" not in self.node_sets or "far_end" not in self.node_sets:
             return None
         a = np.mean(x[self.node_sets["inlet_end"]], axis=0)
         return float(np.linalg.norm(np.mean(x[self.node_sets["far_end"]], axis=0) - a))

@@ -17,8 +17,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["chamber_volumes", "group_centroids", "group_volumes", "group_volume_grads", "group_volume_grads_each",
-           "add_pressure_hessian",
+__all__ = ["chamber_volumes", "group_centroids", "group_volumes", "group_volume_grads",
+           "group_volume_grads_each", "add_pressure_hessian",
            "group_z_moments"]
 
 
