@@ -128,6 +128,20 @@ def _reading(study, scene) -> list[str]:
                        "The barrier guards every pair but the two sheets of a thin folded chamber, which "
                        "can cross each other while folded and uncross as it fills (guarded with "
                        "`contact_guard_sheets`, README, Inflation).")
+        loose = [r for r in mem if r.family == "membrane bdf2 tol"]
+        for r in loose:
+            base = next((b for b in mem if b.label == r.label.removesuffix(" Newton tol x10")), None)
+            if base is None or base.deploy_time_s is None:
+                continue
+            out.append(
+                f"- Newton's tolerances 10x looser ({r.label}: force residual 1e-2 of its scale, "
+                f"control volumes 10 Pa, against 1e-3 and 1 Pa): {r.newton_iterations} Newton iterations "
+                f"against {base.newton_iterations}, {r.wall_s:.0f} s against {base.wall_s:.0f} s; it "
+                f"deploys at {r.deploy_time_s:.3f} s against {base.deploy_time_s:.3f} s "
+                f"({100 * (r.deploy_time_s / base.deploy_time_s - 1):+.2f} %; the membrane rungs span "
+                f"{100 * (max(ts) / min(ts) - 1):.1f} %). A scene can set `newton_force_rtol` and "
+                "`newton_pressure_tol_Pa` so (each step's pressure is then good to ~10 Pa, its volume to "
+                "~10 Pa / K).")
         w = [r.wall_s for r in mem]
         out.append(f"- Cost: membrane rungs take {min(w):.0f}-{max(w):.0f} s of wall time against "
                    f"{max(r.wall_s for r in lumped) * 1e3:.1f} ms for the lumped tier.")

@@ -90,7 +90,8 @@ class StudyResult:
 
 def default_ladder(*, quick: bool = False, tiers=("lumped",)) -> list[Rung]:
     """Lumped at four time steps, then (when ``"membrane"`` is in ``tiers`` and the tier is available) the
-    membrane tier at several element sizes and time steps, backward Euler beside BDF2; the last rung is the
+    membrane tier at several element sizes and time steps, backward Euler beside BDF2 and Newton's
+    tolerances 10x looser beside the defaults; the last rung is the
     reference. The membrane rungs are opt-in: on the full seed tube each takes ~1-4 minutes of wall time
     (the quick ladder, reference 6 mm, a few minutes in all; the full one, to 4.5 mm, longer)."""
     rungs = [Rung(f"lumped dt={dt:g}s", {"model": "lumped", "dt_s": dt}, "lumped dt", "dt_s", dt)
@@ -110,6 +111,13 @@ def default_ladder(*, quick: bool = False, tiers=("lumped",)) -> list[Rung]:
     rungs.append(Rung(f"membrane backward_euler h={sizes[0] * 1e3:g}mm dt={dts[-1]:g}s",
                       {"model": "membrane", "integrator": "backward_euler", "element_size_m": sizes[0],
                        "dt_s": dts[-1], "dt_max_s": dts[-1]}, "membrane be dt", "dt_s", dts[-1]))
+    # Newton's tolerances 10x looser than the defaults (force 1e-2 of its scale, 10 Pa), beside the
+    # same rung at the defaults: what converging each step further buys
+    rungs.append(Rung(f"membrane bdf2 h={sizes[0] * 1e3:g}mm dt={dts[-1]:g}s Newton tol x10",
+                      {"model": "membrane", "integrator": "bdf2", "element_size_m": sizes[0],
+                       "dt_s": dts[-1], "dt_max_s": dts[-1], "newton_force_rtol": 1e-2,
+                       "newton_pressure_tol_Pa": 10.0}, "membrane bdf2 tol", "newton_force_rtol",
+                      1e-2))
     for h in sizes[1:] + (fine_h,):
         rungs.append(Rung(f"membrane bdf2 h={h * 1e3:g}mm dt={fine_dt:g}s",
                           {"model": "membrane", "integrator": "bdf2", "element_size_m": h, "dt_s": fine_dt,

@@ -60,3 +60,20 @@ def test_study_cli_rejects_unknown_quantity(capsys):
     code = main(["study", "accuracy", str(ROOT / "scenarios" / "seed_tube.yaml"), "--tiers", "lumped",
                  "--recommend", "speed=1"])
     assert code == 2 and "unknown quantity" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("quick", [True, False])
+def test_the_newton_tolerance_rung_differs_from_its_sibling_only_in_the_tolerances(quick):
+    """The ladder's loose-Newton rung sits beside a rung with the very same spec at the default
+    tolerances, and loosens both 10x: the table's comparison is of the tolerances alone."""
+    from seadeploy.physics.inflation.membrane.spec import InflationMembraneSpec
+
+    rungs = default_ladder(quick=quick, tiers=("lumped", "membrane"))
+    loose = [r for r in rungs if r.family == "membrane bdf2 tol"]
+    assert len(loose) == 1
+    keys = {"newton_force_rtol", "newton_pressure_tol_Pa"}
+    strip = {k: v for k, v in loose[0].spec.items() if k not in keys}
+    assert [r.spec for r in rungs].count(strip) == 1
+    d = InflationMembraneSpec()
+    assert loose[0].spec["newton_force_rtol"] == pytest.approx(10 * d.newton_force_rtol)
+    assert loose[0].spec["newton_pressure_tol_Pa"] == pytest.approx(10 * d.newton_pressure_tol_Pa)
