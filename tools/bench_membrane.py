@@ -12,7 +12,8 @@ Reports, each section selectable:
   going), recorded once, then solved in sequence by each linear solver: time per solve and
   the ratio to QDLDL's, measured in one run.
 
-Usage: ``python tools/bench_membrane.py [assembly] [seed] [explicit] [solvers] [--t-end 16]``.
+Usage: ``python tools/bench_membrane.py [assembly] [seed] [explicit] [solvers] [--t-end 16]
+[--set FIELD=VALUE ...]`` (``--set``: a membrane spec field for the seed run).
 Numba compilation is timed separately (first call) from the steady state.
 """
 
@@ -75,7 +76,8 @@ def bench_assembly(sizes=(1_000, 10_000, 100_000)):
               f"{topo.pattern.nnz:9d} {t_pat:9.3g}")
 
 
-def bench_seed(t_end_s: float, element_size_m: float, linear_solver: str | None = None):
+def bench_seed(t_end_s: float, element_size_m: float, linear_solver: str | None = None,
+               overrides: dict | None = None):
     from seadeploy.effects import Effect as E
     from seadeploy.payload.tube import TubeSpec
     from seadeploy.physics.inflation.base import InflationConditions, InflowConstant
@@ -84,9 +86,10 @@ def bench_seed(t_end_s: float, element_size_m: float, linear_solver: str | None 
 
     effects = frozenset({E.WRINKLING, E.GRAVITY, E.BUOYANCY, E.DRAG, E.ADDED_MASS, E.CONTACT})
     spec = InflationMembraneSpec(element_size_m=element_size_m,
-                                 **({"linear_solver": linear_solver} if linear_solver else {}))
+                                 **({"linear_solver": linear_solver} if linear_solver else {}),
+                                 **(overrides or {}))
     print(f"# seed tube 1, 3 ml/s, effects {sorted(map(str, effects))}, element {element_size_m} m, "
-          f"linear solver {spec.linear_solver}")
+          f"linear solver {spec.linear_solver}" + (f", {overrides}" if overrides else ""))
     r = InflationMembrane(spec).simulate(TubeSpec(), InflationConditions(), InflowConstant(3e-6),
                                          effects=effects, t_end_s=t_end_s)
     d = r.diagnostics
@@ -208,6 +211,16 @@ def bench_explicit(t_end_s: float = 0.02):
               f"  energy err {r.energy_balance_rel_error:.1e}")
 
 
+def _value(text: str):
+    """A --set value: int, float, true/false, or the string itself (the spec validates it)."""
+    for conv in (int, float):
+        try:
+            return conv(text)
+        except ValueError:
+            pass
+    return {"true": True, "false": False}.get(text.lower(), text)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("sections", nargs="*", default=["assembly", "seed", "explicit"])
@@ -216,13 +229,22 @@ def main():
     ap.add_argument("--max-elements", type=int, default=100_000)
     ap.add_argument("--linear-solver", default=None,
                     help="the seed run's Newton solver (default: the spec's)")
+    ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                    help="a membrane spec field for the seed run (repeatable), e.g. "
+                         "--set newton_force_rtol=1e-2")
     a = ap.parse_args()
+    overrides = {}
+    for item in a.set:
+        key, sep, value = item.partition("=")
+        if not sep:
+            ap.error(f"--set {item!r}: expected FIELD=VALUE")
+        overrides[key] = _value(value)
     if "assembly" in a.sections:
         bench_assembly(tuple(s for s in (1_000, 10_000, 100_000) if s <= a.max_elements))
     if "explicit" in a.sections:
         bench_explicit()
     if "seed" in a.sections:
-        bench_seed(a.t_end, a.element_size, a.linear_solver)
+        bench_seed(a.t_end, a.element_size, a.linear_solver, overrides)
     if "solvers" in a.sections:
         bench_solvers(a.element_size)
 
