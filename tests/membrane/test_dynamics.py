@@ -250,6 +250,33 @@ def test_explicit_tier_agrees_with_implicit_and_refuses_unstable_step():
                                                              dt_s=1e-4))
 
 
+def test_explicit_ties_wait_out_the_pump_start_spike_and_release_with_the_implicit_tier():
+    """Two air-filled chambers, pumped at 30 ml/s (air: a soft fluid mode, so the explicit tier
+    runs unscaled at 25 us). At the pump's abrupt start the explicit pressure spikes past the
+    5 kPa tie pressure within 0.1 ms -- it rings in the fluid-film mode, which the implicit steps
+    damp -- so with no hold the explicit tie lets go on that spike. With the 5 ms hold (the rule
+    both tiers share) it lets go once the first chamber is full, within 3 % of the implicit
+    tier's release. A step above the gas mode's limit (~3e-5 s here; 1e-4 s bursts within 2 ms)
+    is refused before running: the estimate takes the gas's modulus, its absolute pressure."""
+    mesh = _mesh(segments=(0.015, 0.015))
+    q = 3e-5
+
+    def run(integrator, hold, dt=2.5e-5):
+        extra = {"integrator": "explicit", "dt_s": dt} if integrator == "explicit" else {}
+        return _run(mesh, t_end_s=0.1, inflow=q, fluid="air", spec=InflationMembraneSpec(
+            element_size_m=ES, stop_when_deployed=False, tie_release_hold_s=hold, **extra))
+
+    imp = run("implicit", 5e-3)
+    held, spike = run("explicit", 5e-3), run("explicit", 0.0)
+    assert imp.failure is None and held.failure is None and spike.failure is None
+    assert len(imp.tie_release_times_s) == len(held.tie_release_times_s) == 1
+    assert spike.tie_release_times_s[0] < 1e-3
+    assert held.tie_release_times_s[0] == pytest.approx(imp.tie_release_times_s[0], rel=0.03)
+    assert held.mass_balance_rel_error < 1e-9
+    with pytest.raises(ValueError, match="stable estimate"):
+        run("explicit", 5e-3, dt=1e-4)
+
+
 def test_explicit_tier_records_the_chamber_series_of_the_states_it_integrates():
     """The explicit tier's history and recorder frames are the implicit runner's: per chamber,
     pressure and volume at the same state and time. Each sample obeys the fluid law with the

@@ -36,14 +36,15 @@ __all__ = ["run_explicit", "stable_dt_s"]
 
 
 def stable_dt_s(model, node_mass_kg: np.ndarray, fluid, volumes_m3: np.ndarray,
-                grad_norm2: np.ndarray) -> float:
-    """Critical step: min of the membrane wave estimate and the fluid-stiffness mode."""
+                grad_norm2: np.ndarray, pressure_Pa: float = 0.0) -> float:
+    """Critical step: min of the membrane wave estimate and the fluid-stiffness mode, the fluid's
+    modulus ``-V dp/dV`` taken at gauge ``pressure_Pa`` (a gas stiffens as it is compressed)."""
     rho_eff = float(np.min(node_mass_kg / np.maximum(model.film_volume_m3, 1e-300)))
     c = math.sqrt(model.E_Pa / (rho_eff * (1.0 - model.nu**2)))
     le = math.sqrt(2.0 * float(np.min(model.area)))
     dt = le / c
-    if fluid.law == "linear" and len(volumes_m3):
-        k_f = fluid.bulk_modulus_Pa * grad_norm2 / np.maximum(volumes_m3, 1e-300)
+    if fluid.law != "incompressible" and len(volumes_m3):
+        k_f = fluid.tangent_modulus_Pa(pressure_Pa) * grad_norm2 / np.maximum(volumes_m3, 1e-300)
         m_min = float(np.min(node_mass_kg))
         dt = min(dt, float(np.min(2.0 / np.sqrt(k_f / m_min))))
     return dt
@@ -90,7 +91,8 @@ def run_explicit(model, eff, fl, cond, inflow, *, spec, t_end_s, setup, node_mas
         sc[k] = 1.0
         group_volume_grads(x, tris, topo.tri_group, origin, sc, gtmp)
         gn2[k] = float(np.sum(gtmp**2))
-    dt_crit = stable_dt_s(model, mass, fl, vol, gn2)
+    # a gas is taken as compressed to the tie pressure at least (its stiffness grows with it)
+    dt_crit = stable_dt_s(model, mass, fl, vol, gn2, max(setup.tie_release_Pa or 0.0, 0.0))
     dt = spec.dt_s
     if dt > dt_crit:
         raise ValueError(f"explicit step dt_s = {dt:.3g} s exceeds the stable estimate {dt_crit:.3g} s; "

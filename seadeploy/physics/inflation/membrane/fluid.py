@@ -111,6 +111,16 @@ class FluidLaw:
         carries away with the mass it passes."""
         return p_Pa * self.volume(m_kg, p_Pa)[0] + self.stored_energy_J(m_kg, p_Pa)
 
+    def tangent_modulus_Pa(self, p_Pa: float) -> float:
+        """``-V dp/dV`` at gauge pressure ``p_Pa``, the mass held: ``K`` (linear), the absolute
+        pressure (isothermal gas), ``gamma`` times it (adiabatic), infinite (incompressible)."""
+        if self.law == "linear":
+            return self.bulk_modulus_Pa
+        if self.law == "incompressible":
+            return math.inf
+        pabs = self.ambient_abs_Pa + p_Pa
+        return pabs if self.law == "ideal_gas_isothermal" else self.gamma * pabs
+
     def pressure(self, m_kg: float, V_m3: float) -> float:
         """Gauge pressure of mass ``m`` in volume ``V`` (inverse of :meth:`volume`)."""
         v0 = m_kg / self.rho_kgpm3
