@@ -78,7 +78,9 @@ class InflationMembraneSpec(FrozenSpec):
     leakage_coefficient_m3psPa: NonNegativeFloat = Field(
         1.0e-13, description="laminar leak: volume flow per gauge pressure (m^3/(s Pa))")
     tension_field_smoothing: PositiveFloat = Field(
-        1.0e-5, description="strain width of the smoothed tension-field transitions (-)")
+        1.0e-5, description="half-width of the smoothed tension-field transitions, in e2 + nu e1 "
+                            "(wrinkled/taut) and in (1 + nu) e1 (slack/wrinkled), principal Green "
+                            "strains (-)")
     mass_scaling: PositiveFloat = Field(
         1.0, description="explicit tier: film mass multiplier (>= 1) to lift the stable step (-)")
     tie_flow: Literal["merge", "orifice"] = Field(
