@@ -7,7 +7,8 @@ Reports, each section selectable:
 * ``seed``: the seed tube (REFERENCE §1) filled at 3 ml/s at ~1.1k elements: wall time
   over simulated time (target < 0.3), Newton iterations, step cuts, tie releases;
 * ``explicit``: explicit central difference vs implicit BDF2 on a short pressurisation
-  of one closed chamber (same final volume), wall times;
+  of one closed chamber (same final volume), and through a tie release of two air-filled
+  chambers (the release time against a fine implicit reference), wall times;
 * ``solvers``: the Newton systems of the seed tube's folded phase (contact pairs coming and
   going), recorded once, then solved in sequence by each linear solver: time per solve and
   the ratio to QDLDL's, measured in one run.
@@ -209,6 +210,48 @@ def bench_explicit(t_end_s: float = 0.02):
         print(f"{name:28s} wall {r.wall_s:7.3f} s  volume err vs bdf2 {abs(r.final_volume_m3 / ref - 1):.2e}"
               f"  final p {r.final_pressure_Pa:10.1f} Pa  steps {r.diagnostics['steps']}"
               f"  energy err {r.energy_balance_rel_error:.1e}")
+    bench_explicit_tie()
+
+
+def bench_explicit_tie(t_end_s: float = 0.1):
+    """A tie release both tiers can run: two air-filled chambers (a soft fluid mode, so the
+    explicit tier runs unscaled) at 30 ml/s; the release time against the implicit tier's at
+    0.125 ms steps (0.25 ms gives the same)."""
+    from seadeploy.effects import Effect as E
+    from seadeploy.payload.tube import FilmSpec
+    from seadeploy.physics.inflation.base import InflationConditions, InflowConstant
+    from seadeploy.physics.inflation.membrane.mesh import mesh_bladder
+    from seadeploy.physics.inflation.membrane.runner import RunSetup, run_inflation
+    from seadeploy.physics.inflation.membrane.spec import InflationMembraneSpec
+
+    W = 0.0287
+    mesh = mesh_bladder(W, (0.015, 0.015), 0.007, fold=False, lens_m=2e-4, layer_gap_m=1e-3)
+    eff = frozenset({E.WRINKLING, E.DRAG, E.ADDED_MASS})
+    cond = InflationConditions(on_seabed=False)
+    setup = RunSetup(added_mass_length_m=W / math.pi / 2)
+    hold = 5e-3
+    print(f"# explicit vs implicit through a tie release: two air-filled chambers "
+          f"({len(mesh.triangles)} elements), 30 ml/s, hold {hold * 1e3:g} ms")
+    base = {"element_size_m": 0.007, "stop_when_deployed": False, "tie_release_hold_s": hold}
+    runs = [("bdf2 dt=0.125 ms (reference)", {"dt_s": 1.25e-4, "dt_max_s": 1.25e-4}),
+            ("bdf2 dt=0.25 ms", {"dt_s": 2.5e-4, "dt_max_s": 2.5e-4}),
+            ("bdf2 (default steps)", {}),
+            ("explicit dt=25 us", {"integrator": "explicit", "dt_s": 2.5e-5}),
+            ("explicit dt=10 us", {"integrator": "explicit", "dt_s": 1e-5})]
+    rows = []
+    for name, kw in runs:
+        spec = InflationMembraneSpec(**base, **kw)
+        run_inflation(mesh, FilmSpec(), cond, InflowConstant(3e-5), effects=eff, spec=spec,
+                      t_end_s=1e-3, fluid="air", setup=setup)  # compile
+        r = run_inflation(mesh, FilmSpec(), cond, InflowConstant(3e-5), effects=eff, spec=spec,
+                          t_end_s=t_end_s, fluid="air", setup=setup)
+        rows.append((name, r))
+    t_ref = rows[0][1].tie_release_times_s[0] if rows[0][1].tie_release_times_s else math.nan
+    for name, r in rows:
+        t = r.tie_release_times_s[0] if r.tie_release_times_s else math.nan
+        print(f"{name:32s} wall {r.wall_s:7.3f} s  tie release {t:.5f} s  "
+              f"(err {abs(t / t_ref - 1):.2e})  steps {r.diagnostics['steps']}  "
+              f"failure {r.failure}")
 
 
 def _value(text: str):
