@@ -176,7 +176,12 @@ def bench_solvers(element_size_m: float = 4.5e-3, t_from_s: float = 2.0, n_syste
     print("ratio to ldl: " + ", ".join(f"{n} {w / ref:.2f}" for n, w, _ in rows))
 
 
-def bench_explicit(t_end_s: float = 0.02):
+_W = 0.0287  # the seed tube's flat width (m)
+
+
+def _bladder_runs(segments_m, flow_m3ps, fluid, t_end_s, runs):
+    """Each ``(name, spec fields)`` of ``runs`` on an unfolded bladder of 7 mm elements under
+    water (wrinkling, drag, added mass), after a short compile run: (elements, [(name, result)])."""
     from seadeploy.effects import Effect as E
     from seadeploy.payload.tube import FilmSpec
     from seadeploy.physics.inflation.base import InflationConditions, InflowConstant
@@ -184,27 +189,27 @@ def bench_explicit(t_end_s: float = 0.02):
     from seadeploy.physics.inflation.membrane.runner import RunSetup, run_inflation
     from seadeploy.physics.inflation.membrane.spec import InflationMembraneSpec
 
-    W = 0.0287
-    mesh = mesh_bladder(W, (0.015,), 0.007, fold=False)
+    mesh = mesh_bladder(_W, segments_m, 0.007, fold=False)
     eff = frozenset({E.WRINKLING, E.DRAG, E.ADDED_MASS})
     cond = InflationConditions(on_seabed=False)
-    setup = RunSetup(added_mass_length_m=W / math.pi / 2)
-    print(f"# explicit vs implicit: one closed chamber ({len(mesh.triangles)} elements), "
-          f"3 ml/s for {t_end_s} s")
+    setup = RunSetup(added_mass_length_m=_W / math.pi / 2)
     rows = []
-    for name, spec in [
-        ("bdf2", InflationMembraneSpec(element_size_m=0.007, stop_when_deployed=False)),
-        ("explicit dt=5e-7", InflationMembraneSpec(element_size_m=0.007, stop_when_deployed=False,
-                                                    integrator="explicit", dt_s=5e-7)),
-        ("explicit x100 mass, dt=4e-6", InflationMembraneSpec(
-            element_size_m=0.007, stop_when_deployed=False, integrator="explicit", dt_s=4e-6,
-            mass_scaling=100)),
-    ]:
-        run_inflation(mesh, FilmSpec(), cond, InflowConstant(3e-6), effects=eff, spec=spec,
-                      t_end_s=min(t_end_s, 1e-3), setup=setup)  # compile
-        r = run_inflation(mesh, FilmSpec(), cond, InflowConstant(3e-6), effects=eff, spec=spec,
-                          t_end_s=t_end_s, setup=setup)
+    for name, kw in runs:
+        spec = InflationMembraneSpec(element_size_m=0.007, stop_when_deployed=False, **kw)
+        for t in (min(t_end_s, 1e-3), t_end_s):  # compile, then the timed run
+            r = run_inflation(mesh, FilmSpec(), cond, InflowConstant(flow_m3ps), effects=eff,
+                              spec=spec, t_end_s=t, fluid=fluid, setup=setup)
         rows.append((name, r))
+    return len(mesh.triangles), rows
+
+
+def bench_explicit(t_end_s: float = 0.02):
+    n, rows = _bladder_runs((0.015,), 3e-6, "water", t_end_s, [
+        ("bdf2", {}),
+        ("explicit dt=5e-7", {"integrator": "explicit", "dt_s": 5e-7}),
+        ("explicit x100 mass, dt=4e-6", {"integrator": "explicit", "dt_s": 4e-6,
+                                         "mass_scaling": 100})])
+    print(f"# explicit vs implicit: one closed chamber ({n} elements), 3 ml/s for {t_end_s} s")
     ref = rows[0][1].final_volume_m3
     for name, r in rows:
         print(f"{name:28s} wall {r.wall_s:7.3f} s  volume err vs bdf2 {abs(r.final_volume_m3 / ref - 1):.2e}"
@@ -217,35 +222,15 @@ def bench_explicit_tie(t_end_s: float = 0.1):
     """A tie release both tiers can run: two air-filled chambers (a soft fluid mode, so the
     explicit tier runs unscaled) at 30 ml/s; the release time against the implicit tier's at
     0.125 ms steps (0.25 ms gives the same)."""
-    from seadeploy.effects import Effect as E
-    from seadeploy.payload.tube import FilmSpec
-    from seadeploy.physics.inflation.base import InflationConditions, InflowConstant
-    from seadeploy.physics.inflation.membrane.mesh import mesh_bladder
-    from seadeploy.physics.inflation.membrane.runner import RunSetup, run_inflation
-    from seadeploy.physics.inflation.membrane.spec import InflationMembraneSpec
-
-    W = 0.0287
-    mesh = mesh_bladder(W, (0.015, 0.015), 0.007, fold=False, lens_m=2e-4, layer_gap_m=1e-3)
-    eff = frozenset({E.WRINKLING, E.DRAG, E.ADDED_MASS})
-    cond = InflationConditions(on_seabed=False)
-    setup = RunSetup(added_mass_length_m=W / math.pi / 2)
-    hold = 5e-3
-    print(f"# explicit vs implicit through a tie release: two air-filled chambers "
-          f"({len(mesh.triangles)} elements), 30 ml/s, hold {hold * 1e3:g} ms")
-    base = {"element_size_m": 0.007, "stop_when_deployed": False, "tie_release_hold_s": hold}
-    runs = [("bdf2 dt=0.125 ms (reference)", {"dt_s": 1.25e-4, "dt_max_s": 1.25e-4}),
-            ("bdf2 dt=0.25 ms", {"dt_s": 2.5e-4, "dt_max_s": 2.5e-4}),
-            ("bdf2 (default steps)", {}),
-            ("explicit dt=25 us", {"integrator": "explicit", "dt_s": 2.5e-5}),
-            ("explicit dt=10 us", {"integrator": "explicit", "dt_s": 1e-5})]
-    rows = []
-    for name, kw in runs:
-        spec = InflationMembraneSpec(**base, **kw)
-        run_inflation(mesh, FilmSpec(), cond, InflowConstant(3e-5), effects=eff, spec=spec,
-                      t_end_s=1e-3, fluid="air", setup=setup)  # compile
-        r = run_inflation(mesh, FilmSpec(), cond, InflowConstant(3e-5), effects=eff, spec=spec,
-                          t_end_s=t_end_s, fluid="air", setup=setup)
-        rows.append((name, r))
+    hold = {"tie_release_hold_s": 5e-3}
+    n, rows = _bladder_runs((0.015, 0.015), 3e-5, "air", t_end_s, [
+        ("bdf2 dt=0.125 ms (reference)", {"dt_s": 1.25e-4, "dt_max_s": 1.25e-4, **hold}),
+        ("bdf2 dt=0.25 ms", {"dt_s": 2.5e-4, "dt_max_s": 2.5e-4, **hold}),
+        ("bdf2 (default steps)", hold),
+        ("explicit dt=25 us", {"integrator": "explicit", "dt_s": 2.5e-5, **hold}),
+        ("explicit dt=10 us", {"integrator": "explicit", "dt_s": 1e-5, **hold})])
+    print(f"# explicit vs implicit through a tie release: two air-filled chambers ({n} elements), "
+          f"30 ml/s, hold {hold['tie_release_hold_s'] * 1e3:g} ms")
     t_ref = rows[0][1].tie_release_times_s[0] if rows[0][1].tie_release_times_s else math.nan
     for name, r in rows:
         t = r.tie_release_times_s[0] if r.tie_release_times_s else math.nan

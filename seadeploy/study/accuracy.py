@@ -111,13 +111,16 @@ def default_ladder(*, quick: bool = False, tiers=("lumped",)) -> list[Rung]:
     rungs.append(Rung(f"membrane backward_euler h={sizes[0] * 1e3:g}mm dt={dts[-1]:g}s",
                       {"model": "membrane", "integrator": "backward_euler", "element_size_m": sizes[0],
                        "dt_s": dts[-1], "dt_max_s": dts[-1]}, "membrane be dt", "dt_s", dts[-1]))
-    # Newton's tolerances 10x looser than the defaults (force 1e-2 of its scale, 10 Pa), beside the
-    # same rung at the defaults: what converging each step further buys
+    # Newton's tolerances 10x looser than the defaults, beside the same rung at the defaults: what
+    # converging each step further buys
+    from seadeploy.physics.inflation.membrane.spec import InflationMembraneSpec
+
+    tol = {k: 10.0 * InflationMembraneSpec.model_fields[k].default
+           for k in ("newton_force_rtol", "newton_pressure_tol_Pa")}
     rungs.append(Rung(f"membrane bdf2 h={sizes[0] * 1e3:g}mm dt={dts[-1]:g}s Newton tol x10",
                       {"model": "membrane", "integrator": "bdf2", "element_size_m": sizes[0],
-                       "dt_s": dts[-1], "dt_max_s": dts[-1], "newton_force_rtol": 1e-2,
-                       "newton_pressure_tol_Pa": 10.0}, "membrane bdf2 tol", "newton_force_rtol",
-                      1e-2))
+                       "dt_s": dts[-1], "dt_max_s": dts[-1], **tol}, "membrane bdf2 tol",
+                      "newton_force_rtol", tol["newton_force_rtol"]))
     for h in sizes[1:] + (fine_h,):
         rungs.append(Rung(f"membrane bdf2 h={h * 1e3:g}mm dt={fine_dt:g}s",
                           {"model": "membrane", "integrator": "bdf2", "element_size_m": h, "dt_s": fine_dt,

@@ -20,6 +20,10 @@ def test_tangent_modulus_is_minus_v_dp_dv_of_the_law(law, v_over_v0):
     h = 1e-7 * v
     fd = -v * (fl.pressure(m, v + h) - fl.pressure(m, v - h)) / (2 * h)
     assert fl.tangent_modulus_Pa(p) == pytest.approx(fd, rel=1e-6)
+    # the closed forms: K; p_abs = p_a V0 / V (Boyle); gamma p_abs, p_abs = p_a (V0 / V)^gamma
+    closed = {"linear": 2.2e9, "ideal_gas_isothermal": 2e5 / v_over_v0,
+              "ideal_gas_adiabatic": 1.4 * 2e5 / v_over_v0 ** 1.4}[law]
+    assert fl.tangent_modulus_Pa(p) == pytest.approx(closed, rel=1e-9)
 
 
 def test_incompressible_modulus_is_infinite():

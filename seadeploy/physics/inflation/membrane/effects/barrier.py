@@ -371,7 +371,6 @@ class EffectBarrierContact(MembraneEffect):
         self.n_ccd_limited = 0
         self._raw = np.zeros((4096, 2), np.int64)
         self._pairs_found = 0
-        self.d_start = np.zeros(0)
         self.lb, self.x_lb = np.zeros(0), np.zeros((n, 3))
         self._keys_sorted = np.zeros(0, np.int64)
         self._move, self._step, self._zero = np.zeros(n), np.zeros(n), np.zeros((n, 3))
@@ -478,11 +477,10 @@ class EffectBarrierContact(MembraneEffect):
         # in ascending distance (the order the barrier kernel sums them in)
         order = np.argsort(d[near], kind="stable")
         self._set(nodes[near][order], kinds[near][order], keys[near][order])
-        self.d_start = d[near][order]
         self._keys_sorted = np.sort(self.keys)
         self.x_start = x.copy()
         # the barrier kernel's chain of distance lower bounds starts from the distances here
-        self.lb = self.d_start.copy()
+        self.lb = d[near][order]
         self.x_lb = x.copy()
         self.lagged = True
 
