@@ -86,6 +86,7 @@ KERNELS = [
     ("seadeploy.physics.inflation.membrane.effects.barrier", "barrier_kernel", E.CONTACT),
     ("seadeploy.physics.inflation.membrane.effects.body", "added_mass_kernel", E.ADDED_MASS),
     ("seadeploy.physics.inflation.membrane.effects.fluid_terms", "hydrostatic_kernel", E.HYDROSTATIC),
+    ("seadeploy.physics.inflation.membrane.effects.fluid_terms", "hydrostatic_hessian", E.HYDROSTATIC),
     ("seadeploy.physics.inflation.membrane.effects.fluid_terms", "leakage_kernel", E.LEAKAGE),
 ]
 

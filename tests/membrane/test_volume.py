@@ -123,3 +123,47 @@ def test_each_group_gradient_and_first_moment():
         fd = (hydrostatic_kernel(xp, tris, grp, o, coeff, z)
               - hydrostatic_kernel(xm, tris, grp, o, coeff, z)) / (2 * h)
         assert abs(fd - g.flat[k]) < 1e-6 * np.abs(g).max()
+
+
+def test_hydrostatic_hessian_matches_gradient_differences():
+    """The hydrostatic load's tangent (:func:`hydrostatic_hessian`, 9 x 9 blocks per triangle)
+    against central differences of its gradient, on a distorted two-group surface away from
+    its origins, each group its own coefficient (the tangent the Newton matrix carries when a
+    scene names the effect; without it an air-filled tube's Newton steps are not Newton's)."""
+    from seadeploy.physics.inflation.membrane.effects.fluid_terms import (
+        hydrostatic_hessian,
+        hydrostatic_kernel,
+    )
+
+    m = mesh_octahedron_sphere(0.5, 1)
+    nn = len(m.rest_m)
+    rng = np.random.default_rng(11)
+    x = np.vstack([m.rest_m + [0.0, 0.0, 2.0], m.rest_m + [3.0, 0.0, -1.0]])
+    x = x + 0.05 * rng.normal(size=x.shape)
+    tris = np.vstack([m.triangles, m.triangles + nn])
+    grp = np.repeat(np.arange(2, dtype=np.int64), len(m.triangles))
+    o = np.array([[0.1, -0.2, 1.7], [3.0, 0.4, -0.5]])
+    coeff = np.array([9.81e3, -2.0e3])
+    hv = np.zeros((len(tris), 9, 9))
+    hydrostatic_hessian(x, tris, grp, o, coeff, hv)
+    for e in range(len(tris)):
+        np.testing.assert_allclose(hv[e], hv[e].T, atol=1e-12 * np.abs(hv).max())
+    n = x.size
+    H = np.zeros((n, n))
+    dof = (3 * tris[:, :, None] + np.arange(3)).reshape(len(tris), 9)
+    for e in range(len(tris)):
+        H[np.ix_(dof[e], dof[e])] += hv[e]
+    h = 1e-6
+    for k in range(n):
+        xp, xm = x.copy(), x.copy()
+        xp.flat[k] += h
+        xm.flat[k] -= h
+        gp, gm = np.zeros_like(x), np.zeros_like(x)
+        hydrostatic_kernel(xp, tris, grp, o, coeff, gp)
+        hydrostatic_kernel(xm, tris, grp, o, coeff, gm)
+        fd = (gp - gm).ravel() / (2 * h)
+        assert np.abs(fd - H[:, k]).max() < 1e-6 * np.abs(H).max()
+    # a group with coefficient 0 adds nothing
+    hv0 = np.zeros_like(hv)
+    hydrostatic_hessian(x, tris, grp, o, np.array([0.0, -2.0e3]), hv0)
+    assert not hv0[grp == 0].any() and np.array_equal(hv0[grp == 1], hv[grp == 1])

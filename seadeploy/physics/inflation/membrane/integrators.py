@@ -227,7 +227,8 @@ class ImplicitIntegrator:
         self.blocks[:] = 0.0
         self.active[:] = False
         self.water_u[:] = 0.0
-        ctx = EffectContext(x, v, alpha, g, self.blocks, self.active, self.water_u)
+        ctx = EffectContext(x, v, alpha, g, self.blocks, self.active, self.water_u,
+                            element_hessians=self.hv if want_matrix else None)
         self.effects.forces(ctx)
         self.coupling = ctx.coupling
         ctx_energy.clear()

@@ -108,6 +108,30 @@ def group_volume_grads_each(x, tris, tri_group, origin, out):
         _add_cross(og, tris[e, 2], a0, a1, a2, b0, b1, b2, s)
 
 
+@njit(cache=True, inline="always")
+def _add_volume_hessian(H, x, tris, e, o, s):
+    """``H += 6 s d2v_e/dx2`` for the tetrahedron (o, triangle e): ``s`` is the scale over 6."""
+    for a in range(3):
+        b = (a + 1) % 3
+        nc = tris[e, (a + 2) % 3]
+        # block (a, b) = -s [xc]x ; block (b, a) = +s [xc]x
+        # [v]x = [[0, -v2, v1], [v2, 0, -v0], [-v1, v0, 0]]
+        m01, m02, m12 = -(x[nc, 2] - o[2]), x[nc, 1] - o[1], -(x[nc, 0] - o[0])
+        ra, rb = 3 * a, 3 * b
+        H[ra + 0, rb + 1] += -s * m01
+        H[ra + 0, rb + 2] += -s * m02
+        H[ra + 1, rb + 2] += -s * m12
+        H[ra + 1, rb + 0] += s * m01
+        H[ra + 2, rb + 0] += s * m02
+        H[ra + 2, rb + 1] += s * m12
+        H[rb + 1, ra + 0] += -s * m01
+        H[rb + 2, ra + 0] += -s * m02
+        H[rb + 2, ra + 1] += -s * m12
+        H[rb + 0, ra + 1] += s * m01
+        H[rb + 0, ra + 2] += s * m02
+        H[rb + 1, ra + 2] += s * m12
+
+
 @njit(cache=True)
 def add_pressure_hessian(x, tris, tri_group, origin, scale, hv):
     """Add ``scale[g] * d2V_g/dx2`` to each element block ``hv[e]`` (9x9)."""
@@ -115,28 +139,7 @@ def add_pressure_hessian(x, tris, tri_group, origin, scale, hv):
         g = tri_group[e]
         if g < 0 or scale[g] == 0.0:
             continue
-        s = scale[g] / 6.0
-        H = hv[e]
-        o = origin[g]
-        for a in range(3):
-            b = (a + 1) % 3
-            nc = tris[e, (a + 2) % 3]
-            # block (a, b) = -s [xc]x ; block (b, a) = +s [xc]x
-            # [v]x = [[0, -v2, v1], [v2, 0, -v0], [-v1, v0, 0]]
-            m01, m02, m12 = -(x[nc, 2] - o[2]), x[nc, 1] - o[1], -(x[nc, 0] - o[0])
-            ra, rb = 3 * a, 3 * b
-            H[ra + 0, rb + 1] += -s * m01
-            H[ra + 0, rb + 2] += -s * m02
-            H[ra + 1, rb + 2] += -s * m12
-            H[ra + 1, rb + 0] += s * m01
-            H[ra + 2, rb + 0] += s * m02
-            H[ra + 2, rb + 1] += s * m12
-            H[rb + 1, ra + 0] += -s * m01
-            H[rb + 2, ra + 0] += -s * m02
-            H[rb + 2, ra + 1] += -s * m12
-            H[rb + 0, ra + 1] += s * m01
-            H[rb + 0, ra + 2] += s * m02
-            H[rb + 1, ra + 2] += s * m12
+        _add_volume_hessian(hv[e], x, tris, e, origin[g], scale[g] / 6.0)
 
 
 @njit(cache=True)

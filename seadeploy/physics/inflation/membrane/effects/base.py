@@ -30,7 +30,10 @@ class EffectContext:
     ambient water velocity at each node (set by the current effect, zero otherwise);
     ``energy`` potential energies by effect name; ``power`` dissipated power (W);
     ``coupling`` rank-one tangents ``k v v^T`` over node quadruples (contact pairs), which
-    change from iteration to iteration and are added as a separate sparse term.
+    change from iteration to iteration and are added as a separate sparse term;
+    ``element_hessians`` (m, 9, 9) the volume triangles' Hessian blocks, when the integrator
+    assembles its matrix at this iterate (None otherwise): an effect whose tangent couples the
+    corners of a triangle adds its block there.
     """
 
     x: np.ndarray
@@ -43,6 +46,7 @@ class EffectContext:
     energy: dict = field(default_factory=dict)
     power: dict = field(default_factory=dict)
     coupling: list = field(default_factory=list)
+    element_hessians: np.ndarray | None = None
 
 
 class MembraneEffect:

@@ -14,9 +14,15 @@ from numba import njit
 
 from seadeploy.effects import Effect
 from seadeploy.physics.inflation.membrane.effects.base import MembraneEffect
-from seadeploy.physics.inflation.membrane.volume import _add_cross, _corners, _tet_volume
+from seadeploy.physics.inflation.membrane.volume import (
+    _add_cross,
+    _add_volume_hessian,
+    _corners,
+    _tet_volume,
+)
 
-__all__ = ["EffectHydrostatic", "EffectLeakage", "hydrostatic_kernel", "leakage_kernel"]
+__all__ = ["EffectHydrostatic", "EffectLeakage", "hydrostatic_hessian", "hydrostatic_kernel",
+           "leakage_kernel"]
 
 
 @njit(cache=True)
@@ -39,6 +45,34 @@ def hydrostatic_kernel(x, tris, tri_group, origin, coeff, g):
         for k in range(3):
             g[tris[e, k], 2] += c * v / 4.0
     return energy
+
+
+@njit(cache=True)
+def hydrostatic_hessian(x, tris, tri_group, origin, coeff, hv):
+    """Add the Hessian of :func:`hydrostatic_kernel`'s energy to each element block ``hv[e]``
+    (9x9, row ``3 a + i``): per tetrahedron ``c d2(v zb) = c (zb d2v + dv (x) dzb + dzb (x) dv)``
+    with ``dzb/dx_k = e_z / 4`` at each corner."""
+    gv = np.empty((3, 3))  # dv/dx_k * 6, corner k's row
+    for e in range(tris.shape[0]):
+        grp = tri_group[e]
+        if grp < 0 or coeff[grp] == 0.0:
+            continue
+        c = coeff[grp]
+        a0, a1, a2, b0, b1, b2, d0, d1, d2 = _corners(x, tris, e, origin[grp])
+        zb = (a2 + b2 + d2) / 4.0
+        H = hv[e]
+        _add_volume_hessian(H, x, tris, e, origin[grp], c * zb / 6.0)
+        # dv/dx_k = (p x q) / 6 for (k, p, q) cyclic
+        gv[0, 0], gv[0, 1], gv[0, 2] = b1 * d2 - b2 * d1, b2 * d0 - b0 * d2, b0 * d1 - b1 * d0
+        gv[1, 0], gv[1, 1], gv[1, 2] = d1 * a2 - d2 * a1, d2 * a0 - d0 * a2, d0 * a1 - d1 * a0
+        gv[2, 0], gv[2, 1], gv[2, 2] = a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+        s = c / 24.0
+        for k in range(3):
+            for i in range(3):
+                w = s * gv[k, i]
+                for m in range(3):
+                    H[3 * k + i, 3 * m + 2] += w
+                    H[3 * m + 2, 3 * k + i] += w
 
 
 @njit(cache=True)
@@ -68,6 +102,9 @@ class EffectHydrostatic(MembraneEffect):
     def forces(self, ctx) -> None:
         ctx.energy["hydrostatic"] = hydrostatic_kernel(ctx.x, self.tris, self.tri_group,
                                                        self.origin, self.coeff, ctx.g)
+        if ctx.element_hessians is not None:
+            hydrostatic_hessian(ctx.x, self.tris, self.tri_group, self.origin, self.coeff,
+                                ctx.element_hessians)
 
 
 class EffectLeakage(MembraneEffect):
