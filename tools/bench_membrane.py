@@ -9,12 +9,16 @@ Reports, each section selectable:
 * ``explicit``: explicit central difference vs implicit BDF2 on a short pressurisation
   of one closed chamber (same final volume), and through a tie release of two air-filled
   chambers (the release time against a fine implicit reference), wall times;
+* ``scaling``: how a whole run's cost grows with the element count (the seed tube's first
+  1.5 s at 8 to 2.3 mm elements, ~350 to ~4000 elements): Newton iterations per simulated
+  second, wall time per iteration, wall over simulated time, and their log-log slopes;
 * ``solvers``: the Newton systems of the seed tube's folded phase (contact pairs coming and
   going), recorded once, then solved in sequence by each linear solver: time per solve and
   the ratio to QDLDL's, measured in one run.
 
-Usage: ``python tools/bench_membrane.py [assembly] [seed] [explicit] [solvers] [--t-end 16]
-[--set FIELD=VALUE ...]`` (``--set``: a membrane spec field for the seed run).
+Usage: ``python tools/bench_membrane.py [assembly] [seed] [explicit] [scaling] [solvers]
+[--t-end 16] [--set FIELD=VALUE ...]`` (``--set``: a membrane spec field for the seed and
+scaling runs).
 Numba compilation is timed separately (first call) from the steady state.
 """
 
@@ -77,8 +81,10 @@ def bench_assembly(sizes=(1_000, 10_000, 100_000)):
               f"{topo.pattern.nnz:9d} {t_pat:9.3g}")
 
 
-def bench_seed(t_end_s: float, element_size_m: float, linear_solver: str | None = None,
-               overrides: dict | None = None):
+def _seed_run(t_end_s: float, element_size_m: float, linear_solver: str | None = None,
+              overrides: dict | None = None):
+    """The seed tube filled at 3 ml/s under water with the seed scene's effects; (effects, spec,
+    result)."""
     from seadeploy.effects import Effect as E
     from seadeploy.payload.tube import TubeSpec
     from seadeploy.physics.inflation.base import InflationConditions, InflowConstant
@@ -89,10 +95,16 @@ def bench_seed(t_end_s: float, element_size_m: float, linear_solver: str | None 
     spec = InflationMembraneSpec(element_size_m=element_size_m,
                                  **({"linear_solver": linear_solver} if linear_solver else {}),
                                  **(overrides or {}))
-    print(f"# seed tube 1, 3 ml/s, effects {sorted(map(str, effects))}, element {element_size_m} m, "
-          f"linear solver {spec.linear_solver}" + (f", {overrides}" if overrides else ""))
     r = InflationMembrane(spec).simulate(TubeSpec(), InflationConditions(), InflowConstant(3e-6),
                                          effects=effects, t_end_s=t_end_s)
+    return effects, spec, r
+
+
+def bench_seed(t_end_s: float, element_size_m: float, linear_solver: str | None = None,
+               overrides: dict | None = None):
+    effects, spec, r = _seed_run(t_end_s, element_size_m, linear_solver, overrides)
+    print(f"# seed tube 1, 3 ml/s, effects {sorted(map(str, effects))}, element {element_size_m} m, "
+          f"linear solver {spec.linear_solver}" + (f", {overrides}" if overrides else ""))
     d = r.diagnostics
     print(f"elements {d['n_elements']}, simulated {r.simulated_s:.3f} s, wall {r.wall_s:.2f} s, "
           f"ratio {r.wall_s / max(r.simulated_s, 1e-9):.2f} (target < 0.3)")
@@ -104,6 +116,33 @@ def bench_seed(t_end_s: float, element_size_m: float, linear_solver: str | None 
           f"energy err {r.energy_balance_rel_error:.3g}")
     print(f"far end {r.extension_m:.4f} m from the inlet, unfolded at {r.unfolded_time_s}, "
           f"penetrated faces {r.penetrated_faces}")
+
+
+def bench_scaling(t_end_s: float = 1.5, sizes_m=(8e-3, 6e-3, 4.5e-3, 3.2e-3, 2.3e-3),
+                  overrides: dict | None = None):
+    """How a whole run's cost grows with the element count: the seed tube's first ``t_end_s``
+    (the folded phase and the first chamber's fill) at each element size, one after another in
+    one run; the growth as log-log slopes against the element count (Newton iterations per
+    simulated second, wall time per iteration, wall over simulated time)."""
+    _seed_run(0.05, sizes_m[0], overrides=overrides)  # compile outside the timings
+    rows = []
+    print(f"# whole-run scaling: seed tube, first {t_end_s:g} s at each element size")
+    print(f"{'element':>8} {'elements':>8} {'steps':>6} {'Newton':>7} {'Newton/s':>9} "
+          f"{'ms/Newton':>9} {'linear':>7} {'wall/sim':>8}")
+    for h in sizes_m:
+        _e, _s, r = _seed_run(t_end_s, h, overrides=overrides)
+        d = r.diagnostics
+        n_el, nit, sim = d["n_elements"], r.newton_iterations, max(r.simulated_s, 1e-9)
+        rows.append((n_el, nit / sim, 1e3 * r.wall_s / max(nit, 1), r.wall_s / sim))
+        print(f"{h * 1e3:6.1f}mm {n_el:8d} {d['steps']:6d} {nit:7d} {nit / sim:9.0f} "
+              f"{1e3 * r.wall_s / max(nit, 1):9.2f} {d['linear_solve_s'] / max(r.wall_s, 1e-9):6.0%} "
+              f"{r.wall_s / sim:8.2f}" + (f"  failure: {r.failure}" if r.failure else ""))
+    a = np.log(np.array(rows))
+    slope = [float(np.polyfit(a[:, 0], a[:, k], 1)[0]) for k in (1, 2, 3)]
+    print(f"growth with the element count n (log-log slope): Newton per simulated s ~ "
+          f"n^{slope[0]:.2f}, wall per iteration ~ n^{slope[1]:.2f}, wall over simulated "
+          f"~ n^{slope[2]:.2f}")
+    return rows, slope
 
 
 def bench_solvers(element_size_m: float = 4.5e-3, t_from_s: float = 2.0, n_systems: int = 200):
@@ -273,6 +312,8 @@ def main():
         bench_explicit()
     if "seed" in a.sections:
         bench_seed(a.t_end, a.element_size, a.linear_solver, overrides)
+    if "scaling" in a.sections:
+        bench_scaling(overrides=overrides)
     if "solvers" in a.sections:
         bench_solvers(a.element_size)
 
