@@ -361,12 +361,12 @@ class ImplicitIntegrator:
         return max(a, b)
 
     # step -------------------------------------------------------------------------
-    def step(self, st: MembraneState, dt: float, mass_in_kg: np.ndarray, leak_flow,
-             scheme: str) -> tuple[bool, MembraneState | None, dict]:
-        """Attempt one step of ``dt``; ``mass_in_kg[g]`` pumped in over it, ``leak_flow(p)``
-        returns (kg/s, d/dp). Returns (converged, new state, energy terms)."""
-        mdl, topo, ctl = self.model, self.topo, self.ctl
-        pat = topo.pattern
+    def begin_step(self, st: MembraneState, dt: float, scheme: str):
+        """A step's fixed data from ``st``: the scheme's weights, ``x' = alpha (x - x_hat_v)``
+        and the inertia target ``x_hat``; each group's origin (the hydrostatic effect bound to
+        it); the orifices' conductances; the effects' step start (contact pairs). Returns
+        ``(alpha, x_hat, x_hat_v)``."""
+        topo = self.topo
         if scheme == "bdf2" and st.x_prev is not None:
             # variable-step BDF2 (w = dt / dt_prev): x' = alpha (x - x_hat_v) with
             # alpha = (1 + 2w) / ((1 + w) dt), x_hat_v = ((1 + w)^2 x_n - w^2 x_n-1) / (1 + 2w);
@@ -390,6 +390,15 @@ class ImplicitIntegrator:
         self._orifice_c, self._orifice_rho = self.orifice_conductances(st.x, st.mass_kg)
         self.effects.begin_step(st.x)
         self._step_token += 1
+        return alpha, x_hat, x_hat_v
+
+    def step(self, st: MembraneState, dt: float, mass_in_kg: np.ndarray, leak_flow,
+             scheme: str) -> tuple[bool, MembraneState | None, dict]:
+        """Attempt one step of ``dt``; ``mass_in_kg[g]`` pumped in over it, ``leak_flow(p)``
+        returns (kg/s, d/dp). Returns (converged, new state, energy terms)."""
+        mdl, topo, ctl = self.model, self.topo, self.ctl
+        pat = topo.pattern
+        alpha, x_hat, x_hat_v = self.begin_step(st, dt, scheme)
         # start Newton from a damped velocity extrapolation (a full one after a snap-through of
         # slack film can land outside the convergence basin; the step is then cut, which shrinks
         # the extrapolation with it)
