@@ -110,7 +110,8 @@ def group_volume_grads_each(x, tris, tri_group, origin, out):
 
 @njit(cache=True, inline="always")
 def _add_volume_hessian(H, x, tris, e, o, s):
-    """``H += 6 s d2v_e/dx2`` for the tetrahedron (o, triangle e): ``s`` is the scale over 6."""
+    """Add ``6 s`` times the Hessian of the volume of the tetrahedron (o, triangle e) to the
+    9 x 9 block ``H`` (callers pass their scale over 6)."""
     for a in range(3):
         b = (a + 1) % 3
         nc = tris[e, (a + 2) % 3]
