@@ -8,7 +8,8 @@ Reports, each section selectable:
   over simulated time (target < 0.3), Newton iterations, step cuts, tie releases;
 * ``explicit``: explicit central difference vs implicit BDF2 on a short pressurisation
   of one closed chamber (same final volume), and through a tie release of two air-filled
-  chambers (the release time against a fine implicit reference), wall times;
+  chambers (the release time against a fine implicit reference), wall times, also as the
+  mesh is refined (7 to 1.8 mm, 64 to 1024 elements);
 * ``scaling``: how a whole run's cost grows with the element count (the seed tube's first
   1.5 s at 8 to 2.3 mm elements, ~350 to ~4000 elements): Newton iterations per simulated
   second, wall time per iteration, wall over simulated time, and their log-log slopes;
@@ -218,9 +219,10 @@ def bench_solvers(element_size_m: float = 4.5e-3, t_from_s: float = 2.0, n_syste
 _W = 0.0287  # the seed tube's flat width (m)
 
 
-def _bladder_runs(segments_m, flow_m3ps, fluid, t_end_s, runs):
-    """Each ``(name, spec fields)`` of ``runs`` on an unfolded bladder of 7 mm elements under
-    water (wrinkling, drag, added mass), after a short compile run: (elements, [(name, result)])."""
+def _bladder_runs(segments_m, flow_m3ps, fluid, t_end_s, runs, element_size_m=0.007):
+    """Each ``(name, spec fields)`` of ``runs`` on an unfolded bladder (7 mm elements unless
+    said) under water (wrinkling, drag, added mass), after a short compile run: (elements,
+    [(name, result)])."""
     from seadeploy.effects import Effect as E
     from seadeploy.payload.tube import FilmSpec
     from seadeploy.physics.inflation.base import InflationConditions, InflowConstant
@@ -228,13 +230,13 @@ def _bladder_runs(segments_m, flow_m3ps, fluid, t_end_s, runs):
     from seadeploy.physics.inflation.membrane.runner import RunSetup, run_inflation
     from seadeploy.physics.inflation.membrane.spec import InflationMembraneSpec
 
-    mesh = mesh_bladder(_W, segments_m, 0.007, fold=False)
+    mesh = mesh_bladder(_W, segments_m, element_size_m, fold=False)
     eff = frozenset({E.WRINKLING, E.DRAG, E.ADDED_MASS})
     cond = InflationConditions(on_seabed=False)
     setup = RunSetup(added_mass_length_m=_W / math.pi / 2)
     rows = []
     for name, kw in runs:
-        spec = InflationMembraneSpec(element_size_m=0.007, stop_when_deployed=False, **kw)
+        spec = InflationMembraneSpec(element_size_m=element_size_m, stop_when_deployed=False, **kw)
         for t in (min(t_end_s, 1e-3), t_end_s):  # compile, then the timed run
             r = run_inflation(mesh, FilmSpec(), cond, InflowConstant(flow_m3ps), effects=eff,
                               spec=spec, t_end_s=t, fluid=fluid, setup=setup)
@@ -278,6 +280,31 @@ def bench_explicit_tie(t_end_s: float = 0.1):
               f"failure {r.failure}")
 
 
+def bench_explicit_refinement(sizes_m=(7e-3, 3.5e-3, 2.5e-3, 1.8e-3), t_end_s: float = 0.1):
+    """The tie release of :func:`bench_explicit_tie` as the mesh is refined: the implicit tier
+    at fixed 0.25 ms steps against the explicit tier at the step its stability allows (25 us at
+    7 mm, in proportion to the element size), each release time against implicit 0.125 ms steps
+    on the same mesh. The wall-time ratio as the element count grows: the explicit step shrinks
+    with the element, the implicit one does not."""
+    hold = {"tie_release_hold_s": 5e-3}
+    print("# explicit vs implicit under refinement: the two-chamber air tie release, 30 ml/s")
+    print(f"{'element':>8} {'elements':>8} {'implicit 0.25 ms':>17} {'err':>8} "
+          f"{'explicit':>9} {'dt':>7} {'err':>8} {'explicit / implicit':>20}")
+    for h in sizes_m:
+        dt_x = 2.5e-5 * h / 7e-3
+        n, rows = _bladder_runs((0.015, 0.015), 3e-5, "air", t_end_s, [
+            ("ref", {"dt_s": 1.25e-4, "dt_max_s": 1.25e-4, **hold}),
+            ("implicit", {"dt_s": 2.5e-4, "dt_max_s": 2.5e-4, **hold}),
+            ("explicit", {"integrator": "explicit", "dt_s": dt_x, **hold})], element_size_m=h)
+        r = dict(rows)
+        t = {k: (v.tie_release_times_s[0] if v.tie_release_times_s else math.nan)
+             for k, v in r.items()}
+        print(f"{h * 1e3:6.1f}mm {n:8d} {r['implicit'].wall_s:15.2f} s {abs(t['implicit'] / t['ref'] - 1):8.1e} "
+              f"{r['explicit'].wall_s:7.2f} s {dt_x * 1e6:5.1f}us {abs(t['explicit'] / t['ref'] - 1):8.1e} "
+              f"{r['explicit'].wall_s / r['implicit'].wall_s:20.2f}"
+              + (f"  failure: {r['explicit'].failure}" if r["explicit"].failure else ""))
+
+
 def _value(text: str):
     """A --set value: int, float, true/false, or the string itself (the spec validates it)."""
     for conv in (int, float):
@@ -310,6 +337,7 @@ def main():
         bench_assembly(tuple(s for s in (1_000, 10_000, 100_000) if s <= a.max_elements))
     if "explicit" in a.sections:
         bench_explicit()
+        bench_explicit_refinement()
     if "seed" in a.sections:
         bench_seed(a.t_end, a.element_size, a.linear_solver, overrides)
     if "scaling" in a.sections:
