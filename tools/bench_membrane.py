@@ -135,9 +135,10 @@ def bench_scaling(t_end_s: float = 1.5, sizes_m=(8e-3, 6e-3, 4.5e-3, 3.2e-3, 2.3
         d = r.diagnostics
         n_el, nit, sim = d["n_elements"], r.newton_iterations, max(r.simulated_s, 1e-9)
         rows.append((n_el, nit / sim, 1e3 * r.wall_s / max(nit, 1), r.wall_s / sim))
-        print(f"{h * 1e3:6.1f}mm {n_el:8d} {d['steps']:6d} {nit:7d} {nit / sim:9.0f} "
-              f"{1e3 * r.wall_s / max(nit, 1):9.2f} {d['linear_solve_s'] / max(r.wall_s, 1e-9):6.0%} "
-              f"{r.wall_s / sim:8.2f}" + (f"  failure: {r.failure}" if r.failure else ""))
+        _n, per_s, ms_it, ratio = rows[-1]
+        print(f"{h * 1e3:6.1f}mm {n_el:8d} {d['steps']:6d} {nit:7d} {per_s:9.0f} {ms_it:9.2f} "
+              f"{d['linear_solve_s'] / max(r.wall_s, 1e-9):6.0%} {ratio:8.2f}"
+              + (f"  failure: {r.failure}" if r.failure else ""))
     a = np.log(np.array(rows))
     slope = [float(np.polyfit(a[:, 0], a[:, k], 1)[0]) for k in (1, 2, 3)]
     print(f"growth with the element count n (log-log slope): Newton per simulated s ~ "

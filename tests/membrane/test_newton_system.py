@@ -54,10 +54,11 @@ def _model_errors(effects, fluid, eps=(1e-3, 1e-4, 1e-5), seed=0):
     integ = ImplicitIntegrator(model, eff, fl, StepControl(), node_mass_kg=node_mass)
     topo = integ.set_topology(tuple(True for _ in mesh.ties))
     pat = topo.pattern
+    fo = pat.free_of.reshape(-1, 3)
+    fmask = fo >= 0
     rng = np.random.default_rng(seed)
     # the sheets 2 mm apart, stretched here and slack there; moving
-    x0 = mesh.x0_m + 3e-4 * rng.normal(size=mesh.x0_m.shape)
-    x0[~(pat.free_of.reshape(-1, 3) >= 0)] = mesh.x0_m[~(pat.free_of.reshape(-1, 3) >= 0)]
+    x0 = mesh.x0_m + 3e-4 * rng.normal(size=mesh.x0_m.shape) * fmask
     v0 = 0.01 * rng.normal(size=x0.shape)
     vol = integ.volumes(x0)
     m = vol * fl.rho_kgpm3
@@ -71,7 +72,7 @@ def _model_errors(effects, fluid, eps=(1e-3, 1e-4, 1e-5), seed=0):
         if e.effect == E.LEAKAGE:
             e.flow_kgps(np.zeros(topo.n_groups), q0, dq)
     m_pred, dm_dp = m + dt * q0, dt * dq
-    x = x0 + 1e-4 * rng.normal(size=x0.shape) * (pat.free_of.reshape(-1, 3) >= 0)
+    x = x0 + 1e-4 * rng.normal(size=x0.shape) * fmask
 
     def residual(xt, pt, matrix=False):
         rg, _comp, _m = integ._residual(xt, pt, x_hat, x_hat_v, alpha, m_pred, dm_dp, None, dt, {},
@@ -81,8 +82,6 @@ def _model_errors(effects, fluid, eps=(1e-3, 1e-4, 1e-5), seed=0):
     rf, rg = residual(x, p, matrix=True)
     Ps = integ.ctl.pressure_scale_Pa
     sol = integ.solver.solve(integ._matrix(), np.concatenate([-rf, rg * Ps]))
-    fo = pat.free_of.reshape(-1, 3)
-    fmask = fo >= 0
     du, dp = sol[:pat.n_free], sol[pat.n_free:] * Ps
     out = []
     for e_ in eps:
