@@ -21,6 +21,7 @@ from seadeploy.physics.inflation.membrane.assembly import (
     scatter_diag,
     scatter_elements,
 )
+from seadeploy.physics.inflation.membrane.blockldl import dof_blocks
 from seadeploy.physics.inflation.membrane.builder import MembraneModel, Topology, build_topology
 from seadeploy.physics.inflation.membrane.energy import membrane_eval
 from seadeploy.physics.inflation.membrane.linsolve import blas_pinned, make_linear_solver
@@ -80,7 +81,7 @@ def potential(model: MembraneModel, topo: Topology, x, p_group, origin, work: _W
 
 def solve_static(model: MembraneModel, pressures_Pa, *, x0_m=None, topology: Topology | None = None,
                  load_steps: int = 1, force_tol_N: float | None = None, max_iter: int = 400,
-                 linear_solver: str = "superlu") -> StaticResult:
+                 linear_solver: str = "block_ldl") -> StaticResult:
     """Equilibrium under gauge pressure ``pressures_Pa[g]`` in each chamber group.
 
     Converged when the largest free-DOF force residual is below ``force_tol_N``
@@ -104,6 +105,8 @@ def _solve(model, pressures_Pa, x0_m, topology, load_steps, force_tol_N, max_ite
     group_centroids(x, model.triangles, topo.tri_group, topo.n_groups, origin)
     wk = _Work(model, topo)
     solver = make_linear_solver(linear_solver)
+    if hasattr(solver, "set_blocks"):  # a block solver: the unknowns' node blocks
+        solver.set_blocks(*dof_blocks(pat.free_of, pat.n_free, 0))
     f_scale = max(float(np.max(np.abs(p_final))) * float(np.max(model.node_area_m2)), 1e-30)
     ftol = force_tol_N if force_tol_N is not None else 1e-9 * f_scale
     xtol = 1e-9 * model.mesh.element_size_m
