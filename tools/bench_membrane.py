@@ -2,8 +2,10 @@
 
 Reports, each section selectable:
 
-* ``assembly``: CST force + PSD tangent throughput (elements/s) and one SuperLU
-  factorisation of the bordered Newton matrix, on bladders of ~1k, 10k, 100k elements;
+* ``assembly``: CST force + PSD tangent throughput (elements/s), one SuperLU factorisation
+  of the bordered Newton matrix, and the default block LDL^T's analysis (once per contact
+  pattern) and numeric factorisation + solve (once per Newton iteration), on bladders of ~1k,
+  10k, 100k elements;
 * ``seed``: the seed tube (REFERENCE §1) filled at 3 ml/s at ~1.1k elements: wall time
   over simulated time (target < 0.3), Newton iterations, step cuts, tie releases;
 * ``explicit``: explicit central difference vs implicit BDF2 on a short pressurisation
@@ -11,15 +13,16 @@ Reports, each section selectable:
   chambers (the release time against a fine implicit reference), wall times, also as the
   mesh is refined (7 to 1.8 mm, 64 to 1024 elements);
 * ``scaling``: how a whole run's cost grows with the element count (the seed tube's first
-  1.5 s at 8 to 2.3 mm elements, ~350 to ~4000 elements): Newton iterations per simulated
+  1.5 s at 8 to 1.45 mm elements, ~380 to ~10 000 elements): Newton iterations per simulated
   second, wall time per iteration, wall over simulated time, and their log-log slopes;
 * ``solvers``: the Newton systems of the seed tube's folded phase (contact pairs coming and
   going), recorded once, then solved in sequence by each linear solver: time per solve and
   the ratio to QDLDL's, measured in one run.
 
 Usage: ``python tools/bench_membrane.py [assembly] [seed] [explicit] [scaling] [solvers]
-[--t-end 16] [--set FIELD=VALUE ...]`` (``--set``: a membrane spec field for the seed and
-scaling runs).
+[--t-end 16] [--sizes-mm 8,4.5] [--window 1.5] [--set FIELD=VALUE ...]`` (``--set``: a
+membrane spec field for the seed and scaling runs; ``--sizes-mm`` and ``--window``: the
+scaling run's element sizes and simulated time).
 Numba compilation is timed separately (first call) from the steady state.
 """
 
@@ -35,17 +38,20 @@ import numpy as np
 def bench_assembly(sizes=(1_000, 10_000, 100_000)):
     from seadeploy.payload.tube import FilmSpec
     from seadeploy.physics.inflation.membrane.assembly import scatter_elements
+    from seadeploy.physics.inflation.membrane.blockldl import dof_blocks
     from seadeploy.physics.inflation.membrane.builder import build_model, build_topology
     from seadeploy.physics.inflation.membrane.energy import membrane_eval
     from seadeploy.physics.inflation.membrane.linsolve import blas_pinned, make_linear_solver
     from seadeploy.physics.inflation.membrane.mesh import mesh_bladder
 
-    print("# assembly and factorisation scaling (bladder, SVK tension field)")
-    print(f"{'elements':>9} {'dofs':>8} {'assembly_s':>11} {'elem_per_s':>11} {'factor_s':>9} "
-          f"{'nnz':>9} {'pattern_s':>9}")
+    # the seed tube's flat bladder (28.7 mm flat width, 0.19 m), refined: a finer mesh of the
+    # same structure, as a user would run it (a strip lengthened at a fixed element size
+    # instead keeps the factor's bandwidth, and its cost per element, fixed)
+    W, L = 0.0287, 0.19
+    print("# assembly and factorisation scaling (the seed tube's bladder refined, SVK tension field)")
+    print(f"{'elements':>9} {'element':>8} {'dofs':>8} {'assembly_s':>11} {'elem_per_s':>11} "
+          f"{'superlu_s':>9} {'bldl_an_s':>9} {'bldl_fs_s':>9} {'nnz':>9} {'pattern_s':>9}")
     for target in sizes:
-        W = 0.0287
-        L = 0.19 * max(1.0, target / 1100)
         es = math.sqrt(2 * W * L * 2 / target)
         mesh = mesh_bladder(W, (L,), es, fold=False)
         model = build_model(mesh, FilmSpec(), wrinkling=True)
@@ -70,16 +76,38 @@ def bench_assembly(sizes=(1_000, 10_000, 100_000)):
         data = np.zeros(topo.pattern.nnz)
         scatter_elements(data, topo.pattern.elem_pos, hv)
         data[topo.pattern.diag_pos] += 1.0  # inertia-like regularisation
-        data[topo.pattern.border_diag] = -1e-12
+        # a unit compliance in the pressure's row: a well-posed system that each solver solves
+        # to round-off (at -1e-12 the pressure is all but free, the solution ~1e9, and the block
+        # solver's residual check sends it to SuperLU at 1k elements; the timings are the
+        # pattern's, not the values')
+        data[topo.pattern.border_diag] = -1.0
         bc = topo.pattern.border_col[0]
         data[bc] = -1e-6
         data[topo.pattern.border_row[0]] = -1e-6
         A = topo.pattern.matrix(data)
+        b = np.ones(A.shape[0])
         solver = make_linear_solver("superlu")
         with blas_pinned(1):
-            solver.solve(A, np.ones(A.shape[0]))
-        print(f"{m:9d} {topo.pattern.n:8d} {t_asm:11.4g} {m / t_asm:11.3g} {solver.time_s:9.4g} "
-              f"{topo.pattern.nnz:9d} {t_pat:9.3g}")
+            solver.solve(A, b)
+            # the default solver: its analysis (ordering, symbolic) once per contact pattern,
+            # then a numeric factorisation and solve per Newton iteration (best of 3)
+            pat = topo.pattern
+            blocks = dof_blocks(pat.free_of, pat.n_free, pat.n_border)
+            for _ in range(2):  # the first solver loads the kernels; the second is timed
+                bl = make_linear_solver("block_ldl")
+                bl.set_blocks(*blocks)
+                t0 = time.perf_counter()
+                bl.solve(A, b)
+                t_first = time.perf_counter() - t0
+            t_num = math.inf
+            for _ in range(3):
+                t0 = time.perf_counter()
+                bl.solve(A, b)
+                t_num = min(t_num, time.perf_counter() - t0)
+            if bl.n_fallback:
+                print(f"  (block LDL fell back to SuperLU {bl.n_fallback} times)")
+        print(f"{m:9d} {es * 1e3:6.2f}mm {topo.pattern.n:8d} {t_asm:11.4g} {m / t_asm:11.3g} {solver.time_s:9.4g} "
+              f"{t_first - t_num:9.3g} {t_num:9.3g} {topo.pattern.nnz:9d} {t_pat:9.3g}")
 
 
 def _seed_run(t_end_s: float, element_size_m: float, linear_solver: str | None = None,
@@ -119,8 +147,10 @@ def bench_seed(t_end_s: float, element_size_m: float, linear_solver: str | None 
           f"penetrated faces {r.penetrated_faces}")
 
 
-def bench_scaling(t_end_s: float = 1.5, sizes_m=(8e-3, 6e-3, 4.5e-3, 3.2e-3, 2.3e-3),
-                  overrides: dict | None = None):
+SCALING_SIZES_M = (8e-3, 6e-3, 4.5e-3, 3.2e-3, 2.3e-3, 1.45e-3)
+
+
+def bench_scaling(t_end_s: float = 1.5, sizes_m=SCALING_SIZES_M, overrides: dict | None = None):
     """How a whole run's cost grows with the element count: the seed tube's first ``t_end_s``
     (the folded phase and the first chamber's fill) at each element size, one after another in
     one run; the growth as log-log slopes against the element count (Newton iterations per
@@ -322,6 +352,11 @@ def main():
     ap.add_argument("--t-end", type=float, default=16.0)
     ap.add_argument("--element-size", type=float, default=4.5e-3)
     ap.add_argument("--max-elements", type=int, default=100_000)
+    ap.add_argument("--sizes-mm", default=None,
+                    help="the scaling run's element sizes, comma-separated (default "
+                         "8,6,4.5,3.2,2.3,1.45: ~380 to ~10 000 elements)")
+    ap.add_argument("--window", type=float, default=1.5,
+                    help="the scaling run's simulated time per size (s)")
     ap.add_argument("--linear-solver", default=None,
                     help="the seed run's Newton solver (default: the spec's)")
     ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
@@ -342,7 +377,9 @@ def main():
     if "seed" in a.sections:
         bench_seed(a.t_end, a.element_size, a.linear_solver, overrides)
     if "scaling" in a.sections:
-        bench_scaling(overrides=overrides)
+        sizes = (tuple(float(v) * 1e-3 for v in a.sizes_mm.split(",")) if a.sizes_mm
+                 else SCALING_SIZES_M)
+        bench_scaling(a.window, sizes, overrides=overrides)
     if "solvers" in a.sections:
         bench_solvers(a.element_size)
 
