@@ -136,13 +136,26 @@ def _factor(n, Ap, Ai, Ax, parent, Lp, Li, Lx, D, Dinv, y, flag, stack, pattern,
         for t in range(top, n):
             i = pattern[t]
             yi = y[i]
+            # y_r -= y_i L_q^T over column i's blocks so far: y_i's nine entries held in
+            # registers, each update written out (a 3 x 3 loop nest over array views took 1.34x
+            # as long at 10k elements, the same sums in the same order)
+            a00, a01, a02 = yi[0, 0], yi[0, 1], yi[0, 2]
+            a10, a11, a12 = yi[1, 0], yi[1, 1], yi[1, 2]
+            a20, a21, a22 = yi[2, 0], yi[2, 1], yi[2, 2]
             for q in range(Lp[i], nxt[i]):
-                yr = y[Li[q]]
-                L = Lx[q]
-                for a in range(3):
-                    y0, y1, y2 = yi[a, 0], yi[a, 1], yi[a, 2]
-                    for b in range(3):
-                        yr[a, b] -= y0 * L[b, 0] + y1 * L[b, 1] + y2 * L[b, 2]
+                r = Li[q]
+                l00, l01, l02 = Lx[q, 0, 0], Lx[q, 0, 1], Lx[q, 0, 2]
+                l10, l11, l12 = Lx[q, 1, 0], Lx[q, 1, 1], Lx[q, 1, 2]
+                l20, l21, l22 = Lx[q, 2, 0], Lx[q, 2, 1], Lx[q, 2, 2]
+                y[r, 0, 0] -= a00 * l00 + a01 * l01 + a02 * l02
+                y[r, 0, 1] -= a00 * l10 + a01 * l11 + a02 * l12
+                y[r, 0, 2] -= a00 * l20 + a01 * l21 + a02 * l22
+                y[r, 1, 0] -= a10 * l00 + a11 * l01 + a12 * l02
+                y[r, 1, 1] -= a10 * l10 + a11 * l11 + a12 * l12
+                y[r, 1, 2] -= a10 * l20 + a11 * l21 + a12 * l22
+                y[r, 2, 0] -= a20 * l00 + a21 * l01 + a22 * l02
+                y[r, 2, 1] -= a20 * l10 + a21 * l11 + a22 * l12
+                y[r, 2, 2] -= a20 * l20 + a21 * l21 + a22 * l22
             q = nxt[i]
             nxt[i] += 1
             Li[q] = k
