@@ -4,8 +4,8 @@ Reports, each section selectable:
 
 * ``assembly``: CST force + PSD tangent throughput (elements/s), one SuperLU factorisation
   of the bordered Newton matrix, and the default block LDL^T's analysis (once per contact
-  pattern) and numeric factorisation + solve (once per Newton iteration), on bladders of ~1k,
-  10k, 100k elements;
+  pattern) and numeric factorisation + solve (once per Newton iteration), on the seed tube's
+  flat bladder refined to ~1k, 10k, 100k elements;
 * ``seed``: the seed tube (REFERENCE §1) filled at 3 ml/s at ~1.1k elements: wall time
   over simulated time (target < 0.3), Newton iterations, step cuts, tie releases;
 * ``explicit``: explicit central difference vs implicit BDF2 on a short pressurisation
@@ -78,8 +78,8 @@ def bench_assembly(sizes=(1_000, 10_000, 100_000)):
         data[topo.pattern.diag_pos] += 1.0  # inertia-like regularisation
         # a unit compliance in the pressure's row: a well-posed system that each solver solves
         # to round-off (at -1e-12 the pressure is all but free, the solution ~1e9, and the block
-        # solver's residual check sends it to SuperLU at 1k elements; the timings are the
-        # pattern's, not the values')
+        # solver's residual check sends it to SuperLU at 1k elements); the timings depend on
+        # the pattern, not on the values
         data[topo.pattern.border_diag] = -1.0
         bc = topo.pattern.border_col[0]
         data[bc] = -1e-6
@@ -377,8 +377,15 @@ def main():
     if "seed" in a.sections:
         bench_seed(a.t_end, a.element_size, a.linear_solver, overrides)
     if "scaling" in a.sections:
-        sizes = (tuple(float(v) * 1e-3 for v in a.sizes_mm.split(",")) if a.sizes_mm
-                 else SCALING_SIZES_M)
+        sizes = SCALING_SIZES_M
+        if a.sizes_mm:
+            try:
+                sizes = tuple(float(v) * 1e-3 for v in a.sizes_mm.split(","))
+            except ValueError:
+                ap.error(f"--sizes-mm {a.sizes_mm!r}: expected element sizes in mm, "
+                         "comma-separated, e.g. 8,4.5")
+            if min(sizes) <= 0.0:
+                ap.error(f"--sizes-mm {a.sizes_mm!r}: element sizes must be positive")
         bench_scaling(a.window, sizes, overrides=overrides)
     if "solvers" in a.sections:
         bench_solvers(a.element_size)
