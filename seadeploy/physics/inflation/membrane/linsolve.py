@@ -1,7 +1,8 @@
 """Pluggable sparse linear solvers for the (bordered) Newton systems.
 
 The default, ``block_ldl`` (:mod:`.blockldl`), is an LDL^T in 3 x 3 node blocks: on the seed
-tube's systems its numeric factorisation takes 1.3 ms against QDLDL's 2.7 ms (1506 unknowns).
+tube's recorded systems (1506 unknowns) it solves in 2.4 ms against QDLDL's 5.2 ms
+(``tools/bench_membrane.py solvers``, 2026-12-18).
 ``LinearSolverLDL`` is QDLDL's scalar sparse LDL^T (the factorisation inside OSQP): the
 bordered matrix is symmetric and quasi-definite (positive inertia block, non-positive pressure
 block), so it factors without pivoting, and the AMD ordering and symbolic analysis are kept
