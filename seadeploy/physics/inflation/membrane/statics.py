@@ -34,6 +34,8 @@ from seadeploy.physics.inflation.membrane.volume import (
 
 __all__ = ["StaticResult", "solve_static", "potential"]
 
+_FLOOR = 10.0  # margin of the round-off floor over eps |x| max K_ii (floors measured: ~0.1 of it)
+
 
 @dataclass
 class StaticResult:
@@ -86,7 +88,9 @@ def solve_static(model: MembraneModel, pressures_Pa, *, x0_m=None, topology: Top
 
     Converged when the largest free-DOF force residual is below ``force_tol_N``
     (default 1e-9 of the largest pressure force on one node) and the last Newton
-    step is below 1e-9 of the element size.
+    step is below 1e-9 of the element size. A tolerance below the force's round-off floor
+    (10 eps max|x| max K_ii: ~3e-11 N for the seed tube, whatever the element size; its
+    default tolerance at 5 kPa falls below that at ~2 mm elements) is raised to the floor.
     """
     with blas_pinned(1):
         return _solve(model, pressures_Pa, x0_m, topology, load_steps, force_tol_N, max_iter,
@@ -124,6 +128,12 @@ def _solve(model, pressures_Pa, x0_m, topology, load_steps, force_tol_N, max_ite
             res = float(np.max(np.abs(wk.gf))) if wk.gf.size else 0.0
             diag = wk.data[pat.diag_pos]
             dscale = max(float(np.mean(np.abs(diag))), 1e-30)
+            # the force's round-off floor: a coordinate known to eps |x| moves its node's force
+            # by up to K_ii eps |x| (the seed tube's residuals stall at ~2e-12 N, whatever the
+            # element size); below it no step lowers the residual, and a tighter tolerance
+            # would spin to max_iter (the seed tube at 0.47 mm: 400 iterations, then a failure)
+            tol = max(ftol, _FLOOR * np.finfo(float).eps * float(np.max(np.abs(x)))
+                      * float(np.max(np.abs(diag), initial=0.0)))
             grad = wk.gf.copy()
             base = wk.data.copy()
             accepted = False
@@ -147,10 +157,10 @@ def _solve(model, pressures_Pa, x0_m, topology, load_steps, force_tol_N, max_ite
             step_norm = float(np.max(np.abs(du))) if du.size else 0.0
             if not accepted:
                 break
-            if res < ftol and step_norm < xtol:
+            if res < tol and step_norm < xtol:
                 converged = True
                 break
-            if step_norm < 1e-3 * xtol and res < 1e3 * ftol:
+            if step_norm < 1e-3 * xtol and res < 1e3 * tol:
                 converged = True
                 break
     potential(model, topo, x, p_final, origin, wk, 1)
