@@ -93,7 +93,8 @@ def bench_assembly(sizes=(1_000, 10_000, 100_000)):
             # then a numeric factorisation and solve per Newton iteration (best of 3)
             pat = topo.pattern
             blocks = dof_blocks(pat.free_of, pat.n_free, pat.n_border)
-            for _ in range(2):  # the first solver loads the kernels; the second is timed
+            # at the first size a first solver loads the kernels; the next one is timed
+            for _ in range(2 if target == sizes[0] else 1):
                 bl = make_linear_solver("block_ldl")
                 bl.set_blocks(*blocks)
                 t0 = time.perf_counter()
