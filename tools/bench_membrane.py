@@ -221,7 +221,10 @@ def bench_solvers(element_size_m: float = 4.5e-3, t_from_s: float = 2.0, n_syste
         pass
     finally:
         integrators.ImplicitIntegrator.step, integrators.ImplicitIntegrator._matrix = step, matrix
-    patterns = len({(A.nnz, A.indices.tobytes()) for A in systems})
+    # contact systems come as the base matrix and the couplings (CoupledMatrix): as the
+    # integrator hands them over, so each solver sees what it sees in a run
+    scalar = [A.tocsc() if A.format == "coupled" else A for A in systems]
+    patterns = len({(A.nnz, A.indices.tobytes()) for A in scalar})
     print(f"# linear solvers on {len(systems)} Newton systems of the seed tube from t = {t_from_s} s "
           f"({systems[0].shape[0]} unknowns, {patterns} patterns), element {element_size_m} m")
     rng = np.random.default_rng(0)

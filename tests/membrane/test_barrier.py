@@ -142,7 +142,8 @@ def test_newton_matrix_carries_exactly_the_current_contact_pairs():
         nrm = rng.normal(size=(5, 3))
         k = rng.uniform(1.0, 2.0, 5)
         integ.coupling = [(nodes, w, nrm, k)]
-        A = integ._matrix().toarray()
+        M = integ._matrix()
+        A = M.toarray()
         ref = base.copy()
         for q in range(5):
             v = np.zeros(len(ref))
@@ -152,6 +153,9 @@ def test_newton_matrix_carries_exactly_the_current_contact_pairs():
                         v[fo[nodes[q, a], i]] += w[q, a] * nrm[q, i]
             ref += k[q] * np.outer(v, v)
         assert np.allclose(A, ref, rtol=0, atol=1e-12 * np.abs(ref).max()), trial
+        # its product (the linear solvers' residual check) is the same matrix's
+        u = rng.normal(size=len(ref))
+        assert np.allclose(M @ u, ref @ u, rtol=0, atol=1e-12 * np.abs(ref @ u).max()), trial
 
 
 # the same two triangles as one patch of film (their rest positions within exclude_m): the lower

@@ -155,3 +155,70 @@ def test_block_ldl_sums_duplicate_entries():
 def test_block_ldl_refuses_two_unknowns_in_one_slot():
     with pytest.raises(ValueError, match="same block and component"):
         LinearSolverBlockLDL().set_blocks(np.array([0, 0]), np.array([1, 1]), 1)
+
+
+def _coupled_integrator(rng):
+    """An integrator on a small bladder whose base matrix is symmetric quasi-definite (diagonally
+    dominant displacements, negative pressure diagonal), as the Newton matrix."""
+    from seadeploy.payload.tube import FilmSpec
+    from seadeploy.physics.inflation.membrane.builder import build_model
+    from seadeploy.physics.inflation.membrane.effects.base import EffectSet
+    from seadeploy.physics.inflation.membrane.fluid import FluidLaw
+    from seadeploy.physics.inflation.membrane.integrators import ImplicitIntegrator, StepControl
+    from tests.membrane.test_dynamics import _mesh
+
+    mesh = _mesh(segments=(0.02, 0.02), fold=False)
+    model = build_model(mesh, FilmSpec())
+    integ = ImplicitIntegrator(model, EffectSet([]), FluidLaw("linear", 1025.0), StepControl(),
+                               node_mass_kg=model.film_mass_kg)
+    pat = integ.set_topology((True,)).pattern
+    n = pat.n
+    col = np.repeat(np.arange(n), np.diff(pat.indptr))
+    S = rng.normal(size=(n, n))
+    S = S + S.T
+    integ.data[:] = 0.1 * S[pat.indices, col]
+    integ.data[pat.diag_pos] = float(n)
+    integ.data[pat.border_diag] = -float(n)
+    return integ, mesh.n_nodes
+
+
+def test_block_ldl_solves_the_coupled_matrix_as_its_scalar_sum():
+    """The integrator hands the block solver the base matrix and the contact couplings apart
+    (:class:`CoupledMatrix`). Its solution is bit for bit the one of the scalar sum (the same
+    additions in the same order); it agrees with a dense solve while the pairs change, a new
+    pattern is analysed, and plain base matrices come in between (whose maps a new analysis must
+    not leave stale)."""
+    rng = np.random.default_rng(8)
+    integ, n_nodes = _coupled_integrator(rng)
+    pat = integ.topo.pattern
+    blocks = dof_blocks(pat.free_of, pat.n_free, pat.n_border)
+    s = LinearSolverBlockLDL()
+    s.set_blocks(*blocks)
+    b = rng.normal(size=pat.n)
+    analyses = []
+    for trial in range(4):
+        integ._step_token += 1  # each trial a new step: its own pairs
+        nodes = np.array([rng.choice(n_nodes, 4, replace=False) for _ in range(6)], np.int64)
+        integ.coupling = [(nodes, rng.normal(size=(6, 4)), rng.normal(size=(6, 3)),
+                           rng.uniform(1.0, 2.0, 6))]
+        A = integ._matrix()
+        assert A.format == "coupled"
+        x = s.solve(A, b)
+        dense = A.toarray()
+        assert np.allclose(x, np.linalg.solve(dense, b), rtol=1e-9, atol=1e-12), trial
+        assert np.array_equal(_with_blocks(blocks).solve(A.tocsc(), b),
+                              _with_blocks(blocks).solve(A, b)), trial
+        analyses.append(s.n_analyse)
+        integ.coupling = []
+        base = integ._matrix()
+        assert base.format == "csc"
+        assert np.allclose(s.solve(base, b), np.linalg.solve(base.toarray(), b), rtol=1e-9,
+                           atol=1e-12), trial
+    assert analyses[-1] > analyses[0]  # the pairs left the analysed pattern
+    assert s.n_fallback == 0
+
+
+def _with_blocks(blocks):
+    s = LinearSolverBlockLDL()
+    s.set_blocks(*blocks)
+    return s

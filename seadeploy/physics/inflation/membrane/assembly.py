@@ -17,7 +17,8 @@ import scipy.sparse as sp
 from numba import njit
 
 __all__ = ["Pattern", "build_pattern", "scatter_elements", "scatter_diag", "gather_free",
-           "scatter_node_blocks", "scatter_coupling_blocks", "union_pattern", "lower_bound"]
+           "scatter_node_blocks", "scatter_coupling_blocks", "union_pattern", "lower_bound",
+           "PairPattern", "CoupledMatrix", "apply_couplings", "pair_keys"]
 
 
 @dataclass
@@ -181,6 +182,72 @@ def scatter_coupling_blocks(data, block_of, blockpos, w, nrm, k):
 
 
 @njit(cache=True)
+def apply_couplings(y, x, free_of, nodes, w, nrm, k):
+    """``y += sum_p k_p v_p (v_p . x)`` over the pairs of one coupling (``v_p`` as in
+    :func:`scatter_coupling_blocks`; fixed DOFs dropped)."""
+    for p in range(w.shape[0]):
+        kp = k[p]
+        if kp == 0.0:
+            continue
+        s = 0.0
+        for a in range(4):
+            for c in range(3):
+                f = free_of[3 * nodes[p, a] + c]
+                if f >= 0:
+                    s += w[p, a] * nrm[p, c] * x[f]
+        s *= kp
+        for a in range(4):
+            for c in range(3):
+                f = free_of[3 * nodes[p, a] + c]
+                if f >= 0:
+                    y[f] += s * w[p, a] * nrm[p, c]
+
+
+@njit(cache=True)
+def pair_keys(nodes, n_nodes, keys, have, merge):
+    """Node-pair keys ``a * n_nodes + b`` of the quadruples ``nodes`` (P, 4), 16 per pair. With
+    ``have`` and every key in the sorted ``keys``: ``(False, keys, pos)``, ``pos`` (P * 16) their
+    positions; otherwise ``(True, new, pos)`` with ``new`` the sorted distinct keys (merged with
+    ``keys`` if ``merge``)."""
+    P = nodes.shape[0]
+    nk = np.empty(16 * P, np.int64)
+    for p in range(P):
+        for a in range(4):
+            for b in range(4):
+                nk[16 * p + 4 * a + b] = nodes[p, a] * n_nodes + nodes[p, b]
+    pos = np.empty(16 * P, np.int64)
+    if have and keys.shape[0] > 0:
+        hi = keys.shape[0] - 1
+        found = True
+        for e in range(16 * P):
+            i = lower_bound(keys, 0, hi, nk[e])
+            if keys[i] != nk[e]:
+                found = False
+                break
+            pos[e] = i
+        if found:
+            return False, keys, pos
+    srt = np.sort(nk)
+    m = keys.shape[0] if (have and merge) else 0
+    new = np.empty(srt.shape[0] + m, np.int64)
+    q, i, j = 0, 0, 0
+    while i < srt.shape[0] or j < m:
+        if j >= m or (i < srt.shape[0] and srt[i] <= keys[j]):
+            v = srt[i]
+            i += 1
+        else:
+            v = keys[j]
+            j += 1
+        if q == 0 or new[q - 1] != v:
+            new[q] = v
+            q += 1
+    new = new[:q]
+    for e in range(16 * P):
+        pos[e] = lower_bound(new, 0, q - 1, nk[e])
+    return True, new, pos
+
+
+@njit(cache=True)
 def gather_free(gnode, free_of, out):
     """Sum node vectors (n, 3) into the free-DOF vector ``out`` (zeroed here)."""
     out[:] = 0.0
@@ -255,3 +322,79 @@ def union_pattern(indptr, indices, rows, cols):
     for e in range(E):
         pos_new[e] = lower_bound(out_idx, out_ptr[cols[e]], out_ptr[cols[e] + 1] - 1, rows[e])
     return out_ptr, out_idx[:q], pos_old, pos_new
+
+
+class PairPattern:
+    """The node pairs whose 3 x 3 blocks the contact couplings fill (sorted keys
+    ``a * n_nodes + b``), fixed while the same pairs stay. The scalar union of these blocks with
+    the base pattern is built only when a consumer asks for a CSC matrix (:meth:`union`); the
+    block solver merges the node pairs into its block pattern directly."""
+
+    def __init__(self, keys: np.ndarray, n_nodes: int):
+        self.keys = keys
+        self.n_nodes = n_nodes
+        self._union = None
+
+    def union(self, pat: Pattern):
+        """``(indptr, indices, pos_base, blockpos)``: the CSC union of ``pat`` and the pairs'
+        blocks, the base entries' positions in it and each pair's block positions
+        ``blockpos[key, ca, cb]`` (-1 at a fixed DOF). Built once."""
+        if self._union is None:
+            uk, N, fo = self.keys, self.n_nodes, pat.free_of
+            comp = np.arange(3)
+            r = fo[3 * (uk // N)[:, None, None] + comp[None, :, None]]
+            c = fo[3 * (uk % N)[:, None, None] + comp[None, None, :]]
+            r, c = np.broadcast_arrays(r, c)
+            valid = (r >= 0) & (c >= 0)
+            indptr, indices, pos_base, pos = union_pattern(pat.indptr, pat.indices, r[valid],
+                                                           c[valid])
+            blockpos = np.full(r.shape, -1, np.int64)
+            blockpos[valid] = pos
+            self._union = (indptr.astype(np.int32), indices.astype(np.int32), pos_base, blockpos)
+        return self._union
+
+
+class CoupledMatrix:
+    """The bordered Newton matrix as the base pattern's CSC matrix (``base``: elements, masses,
+    pressures; its pattern fixed per topology) plus the contact couplings ``k v v^T`` of node
+    quadruples, whose blocks are the node pairs of ``pairs``. ``couplings`` holds, per coupling,
+    ``(nodes (P, 4), block_of (P, 16) -- pair p's node pair (a, b) is key block_of[p, 4 a + b]
+    of pairs.keys, w (P, 4), nrm (P, 3), k (P,))``.
+
+    The block solver reads the parts (a new contact pattern is then a merge of a few node
+    pairs into its block pattern, not a new scalar union); anything else gets the scalar sum
+    from :meth:`tocsc`, built in the same order of additions (base, then the pairs in turn),
+    so both see the same numbers."""
+
+    format = "coupled"
+
+    def __init__(self, base: sp.csc_matrix, pattern: Pattern, pairs: PairPattern, couplings):
+        self.base = base
+        self.pattern = pattern
+        self.pairs = pairs
+        self.couplings = couplings
+        self.shape = base.shape
+        self.dtype = base.dtype
+
+    def tocsc(self) -> sp.csc_matrix:
+        indptr, indices, pos_base, blockpos = self.pairs.union(self.pattern)
+        data = np.zeros(len(indices))
+        data[pos_base] = self.base.data
+        for _nodes, block_of, w, nrm, k in self.couplings:
+            scatter_coupling_blocks(data, block_of, blockpos, w, nrm, k)
+        return sp.csc_matrix((data, indices, indptr), shape=self.shape)
+
+    def toarray(self) -> np.ndarray:
+        return self.tocsc().toarray()
+
+    def __matmul__(self, x: np.ndarray) -> np.ndarray:
+        y = self.base @ x
+        fo = self.pattern.free_of
+        for nodes, _block_of, w, nrm, k in self.couplings:
+            apply_couplings(y, x, fo, nodes, w, nrm, k)
+        return y
+
+    def copy(self) -> CoupledMatrix:
+        """A copy that later iterations' assembly leaves alone."""
+        return CoupledMatrix(self.base.copy(), self.pattern, self.pairs,
+                             [tuple(np.array(a) for a in c) for c in self.couplings])

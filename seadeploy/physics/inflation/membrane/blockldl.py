@@ -27,7 +27,11 @@ import numpy as np
 import scipy.sparse as sp
 from numba import njit
 
-from seadeploy.physics.inflation.membrane.assembly import lower_bound
+from seadeploy.physics.inflation.membrane.assembly import (
+    lower_bound,
+    scatter_coupling_blocks,
+    union_pattern,
+)
 from seadeploy.physics.inflation.membrane.linsolve import (
     LinearSolverLDL,
     LinearSolverSuperLU,
@@ -294,6 +298,80 @@ def _entry_map(indptr, indices, pos, comp, Ap, Ai, csr):
     return src[:q], slot[:q], ca[:q], cb[:q]
 
 
+@njit(cache=True)
+def _entry_blocks(indptr, indices, block, comp, ptr0, idx0):
+    """For each stored entry of a CSC matrix whose block pattern is ``(ptr0, idx0)``: the index
+    of its block in that pattern and its two components."""
+    n = indptr.shape[0] - 1
+    m = indices.shape[0]
+    eq = np.empty(m, np.int64)
+    ca = np.empty(m, np.int64)
+    cb = np.empty(m, np.int64)
+    for j in range(n):
+        bc = block[j]
+        for p in range(indptr[j], indptr[j + 1]):
+            r = indices[p]
+            eq[p] = lower_bound(idx0, ptr0[bc], ptr0[bc + 1] - 1, block[r])
+            ca[p] = comp[r]
+            cb[p] = comp[j]
+    return eq, ca, cb
+
+
+@njit(cache=True)
+def _entry_slots(ptr0, idx0, eq, iperm, Ap, Ai):
+    """Slot in the permuted upper pattern ``(Ap, Ai)`` of each entry whose block is ``eq`` in
+    ``(ptr0, idx0)``; -1 in the lower one of an off-diagonal pair (its transpose carries it)."""
+    qslot = np.full(idx0.shape[0], -1, np.int64)
+    for bc in range(ptr0.shape[0] - 1):
+        pc = iperm[bc]
+        for q in range(ptr0[bc], ptr0[bc + 1]):
+            pr = iperm[idx0[q]]
+            if pr <= pc:
+                qslot[q] = lower_bound(Ai, Ap[pc], Ap[pc + 1] - 1, pr)
+    out = np.empty(eq.shape[0], np.int64)
+    for e in range(eq.shape[0]):
+        out[e] = qslot[eq[e]]
+    return out
+
+
+@njit(cache=True)
+def _pair_slots(keys, n_nodes, free_of, block, comp, iperm, Ap, Ai):
+    """Position in the flat block array of entry (ca, cb) of each node pair's block (keys
+    ``a * n_nodes + b``): ``slot * 9 + 3 comp_a + comp_b``, -1 at a fixed DOF or in the lower
+    triangle."""
+    out = np.full((keys.shape[0], 3, 3), -1, np.int64)
+    for u in range(keys.shape[0]):
+        a, b = keys[u] // n_nodes, keys[u] % n_nodes
+        for ca in range(3):
+            fa = free_of[3 * a + ca]
+            if fa < 0:
+                continue
+            pr = iperm[block[fa]]
+            for cb in range(3):
+                fb = free_of[3 * b + cb]
+                if fb < 0:
+                    continue
+                pc = iperm[block[fb]]
+                if pr > pc:
+                    continue
+                slot = lower_bound(Ai, Ap[pc], Ap[pc + 1] - 1, pr)
+                out[u, ca, cb] = slot * 9 + 3 * comp[fa] + comp[fb]
+    return out
+
+
+@njit(cache=True)
+def _scatter_split(Ax, data, slot, ca, cb, pad_slot, pad_c):
+    """The base matrix's entries into the upper block array at their slots (-1: skipped), and a
+    unit diagonal where no unknown is (the couplings are added after)."""
+    Ax[:] = 0.0
+    for e in range(data.shape[0]):
+        s = slot[e]
+        if s >= 0:
+            Ax[s, ca[e], cb[e]] += data[e]
+    for k in range(pad_slot.shape[0]):
+        Ax[pad_slot[k], pad_c[k], pad_c[k]] = 1.0
+
+
 def _amd(n_nodes: int, keys: np.ndarray) -> np.ndarray:
     """Fill-reducing order of a node graph (sorted keys ``i * n + j``, diagonal included):
     QDLDL's AMD, read from its factorisation of a diagonally dominant matrix on that graph."""
@@ -325,6 +403,9 @@ class LinearSolverBlockLDL:
         self._analysed = False
         self._iperm = None
         self.n_order = 0
+        self._base_src = None
+        self._pairs_src = None
+        self._slots_gen = -1
 
     def set_blocks(self, block: np.ndarray, comp: np.ndarray, n_node_blocks: int) -> None:
         """Block and component (0-2) of every unknown; the blocks from ``n_node_blocks`` on
@@ -342,6 +423,9 @@ class LinearSolverBlockLDL:
         self._src = None
         self._analysed = False
         self._iperm = None
+        self._base_src = None
+        self._pairs_src = None
+        self._slots_gen = -1
 
     # analysis ---------------------------------------------------------------------------
     @staticmethod
@@ -364,6 +448,10 @@ class LinearSolverBlockLDL:
         ordering is kept while it factors the new pattern with little more fill per entry than
         it had when computed (contact pairs come and go a few at a time); otherwise AMD anew."""
         nbt, n_node = self._nbt, self._n_node
+        # maps into the last analysis go stale: the scalar path's entry map, the coupled path's
+        # pair pattern (whose blocks must be checked against the new analysis)
+        self._src = None
+        self._pairs_src = None
         bc = np.repeat(np.arange(nbt, dtype=np.int64), np.diff(ptr))
         sym = None
         if self._iperm is not None:
@@ -420,16 +508,68 @@ class LinearSolverBlockLDL:
                                 A.format == "csr")
         self._src = src
 
+    def _map_coupled(self, A):
+        """The maps of a :class:`~.assembly.CoupledMatrix`: its base's entries to their blocks
+        (once per base pattern), its node pairs merged into the base's block pattern (once per
+        pair pattern: a new analysis only when they leave the analysed one), and both into the
+        analysis's slots."""
+        base = A.base
+        c = self._base_src
+        if c is None or not ((c[0] is base.indptr and c[1] is base.indices) or (
+                len(c[0]) == len(base.indptr) and len(c[1]) == len(base.indices)
+                and np.array_equal(c[0], base.indptr) and np.array_equal(c[1], base.indices))):
+            ptr0, idx0 = _block_pattern(base.indptr, base.indices, self._block, self._nbt,
+                                        self._col_ptr, self._cols)
+            self._base_bpat = (ptr0, idx0)
+            self._base_eq = _entry_blocks(base.indptr, base.indices, self._block, self._comp,
+                                          ptr0, idx0)
+            fo = A.pattern.free_of.reshape(-1, 3)
+            free = fo >= 0
+            self._node_block = np.full(len(fo), -1, np.int64)
+            has = np.flatnonzero(free.any(axis=1))
+            self._node_block[has] = self._block[fo[has, np.argmax(free[has], axis=1)]]
+            self._base_src = (base.indptr, base.indices)
+            self._pairs_src = None
+            self._slots_gen = -1
+        pairs = A.pairs
+        if pairs is not self._pairs_src:
+            keys, N = pairs.keys, pairs.n_nodes
+            ba, bb = self._node_block[keys // N], self._node_block[keys % N]
+            ok = (ba >= 0) & (bb >= 0)
+            ptr, idx, _, _ = union_pattern(*self._base_bpat, ba[ok], bb[ok])
+            if not self._analysed or not _within(ptr, idx, *self._bpat):
+                self._analyse(ptr, idx)
+                self._analysed = True
+            self._pairs_src = pairs
+            self._pair_pos = None
+        if self._slots_gen != self.n_analyse:
+            self._base_slot = _entry_slots(*self._base_bpat, self._base_eq[0], self._iperm,
+                                           self._Ap, self._Ai)
+            self._slots_gen = self.n_analyse
+            self._pair_pos = None
+        if self._pair_pos is None:
+            self._pair_pos = _pair_slots(pairs.keys, pairs.n_nodes, A.pattern.free_of,
+                                         self._block, self._comp, self._iperm, self._Ap, self._Ai)
+
     # solve ------------------------------------------------------------------------------
     def solve(self, A, b: np.ndarray) -> np.ndarray:
         if self._block is None or len(self._block) != A.shape[0]:
             return self._scalar.solve(A, b)
         t0 = time.perf_counter()
-        if A.format not in ("csc", "csr"):
-            A = A.tocsc()
-        self._map(A)
-        src, slot, ca, cb = self._emap
-        _scatter(self._Ax, A.data, src, slot, ca, cb, *self._pad)
+        if A.format == "coupled":
+            # the base through its blocks' slots, then each coupling's pairs in turn: the same
+            # additions in the same order as the scalar sum (CoupledMatrix.tocsc)
+            self._map_coupled(A)
+            _scatter_split(self._Ax, A.base.data, self._base_slot, *self._base_eq[1:], *self._pad)
+            flat = self._Ax.reshape(-1)
+            for _nodes, block_of, w, nrm, k in A.couplings:
+                scatter_coupling_blocks(flat, block_of, self._pair_pos, w, nrm, k)
+        else:
+            if A.format not in ("csc", "csr"):
+                A = A.tocsc()
+            self._map(A)
+            src, slot, ca, cb = self._emap
+            _scatter(self._Ax, A.data, src, slot, ca, cb, *self._pad)
         nbt = self._nbt
         y, flag, stack, pattern, nxt = self._work
         ok = _factor(nbt, self._Ap, self._Ai, self._Ax, self._parent, self._Lp, self._Li, self._Lx,

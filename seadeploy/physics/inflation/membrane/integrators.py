@@ -30,15 +30,15 @@ import os
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.sparse as sp
 
 from seadeploy.physics.inflation.membrane.assembly import (
+    CoupledMatrix,
+    PairPattern,
     gather_free,
-    scatter_coupling_blocks,
+    pair_keys,
     scatter_diag,
     scatter_elements,
     scatter_node_blocks,
-    union_pattern,
 )
 from seadeploy.physics.inflation.membrane.blockldl import dof_blocks
 from seadeploy.physics.inflation.membrane.builder import MembraneModel, Topology, build_topology
@@ -135,6 +135,7 @@ class ImplicitIntegrator:
         self._block_of: list = []  # per coupling: its pairs' node-pair blocks (P, 16)
         self._coupled: list = []  # per coupling: the node quadruples the block maps are for
         self._uk = None
+        self._pairs: PairPattern | None = None
         self.n_patterns = 0  # contact union patterns built (each a new analysis of the factor)
         self.hydro = next((e for e in effects if hasattr(e, "bind")), None)
 
@@ -148,6 +149,8 @@ class ImplicitIntegrator:
         self._orifice_ga = np.array([o[0] for o in self.topo.orifices], np.int64)
         self._orifice_gb = np.array([o[1] for o in self.topo.orifices], np.int64)
         self.data = np.zeros(pat.nnz)
+        self._base_mat = pat.matrix(self.data)  # its data is self.data, assembled in place
+        assert np.shares_memory(self._base_mat.data, self.data), "the base matrix must share data"
         self.rf = np.zeros(pat.n_free)
         self.origin = np.zeros((self.topo.n_groups, 3))
         self.vol = np.zeros(self.topo.n_groups)
@@ -273,57 +276,49 @@ class ImplicitIntegrator:
         return rg, comp, m
 
     def _matrix(self):
-        """The bordered matrix: precomputed pattern plus the contact couplings. The couplings'
-        node sets are frozen over a step (lagged contact pairs), so the pairs' index maps are found
-        once per step (the union pattern itself only when they leave it: :meth:`_build_union`)
-        and each iteration only scatters values (explicit zeros kept: the pattern, and a direct
+        """The bordered matrix: the base pattern's CSC matrix, and with contact couplings a
+        :class:`CoupledMatrix` of it and the couplings. The couplings' node sets are frozen over a
+        step (lagged contact pairs), so the pairs' block maps are found once per step (a new
+        :class:`PairPattern` only when they leave the last one: :meth:`_build_union`) and each
+        iteration only hands over values (explicit zeros kept: the pattern, and a direct
         solver's analysis of it, stay fixed)."""
-        pat = self.topo.pattern
         if not self.coupling:
-            return pat.matrix(self.data)
+            return self._base_mat
         # the couplings carry only the pairs within reach at this iterate: the block maps hold
         # while the very same pairs come back (an equal count is not enough)
         if self._union_token != self._step_token or len(self.coupling) != len(self._coupled) or any(
                 c[0] is not q and not np.array_equal(c[0], q)
                 for c, q in zip(self.coupling, self._coupled)):
             self._build_union()
-        A = self._u_mat
-        data = A.data
-        data[:] = 0.0
-        data[self._pos_base] = self.data
+        parts = []
         for (nodes, w, nrm, k), block_of in zip(self.coupling, self._block_of):
-            kk = np.ascontiguousarray(np.broadcast_to(np.asarray(k, float), (len(nodes),)))
-            scatter_coupling_blocks(data, block_of, self._blockpos,
-                                    np.ascontiguousarray(w, dtype=float),
-                                    np.ascontiguousarray(nrm, dtype=float), kk)
-        return A
+            parts.append((np.ascontiguousarray(nodes, dtype=np.int64), block_of,
+                          np.ascontiguousarray(w, dtype=float),
+                          np.ascontiguousarray(nrm, dtype=float),
+                          np.ascontiguousarray(np.broadcast_to(np.asarray(k, float),
+                                                               (len(nodes),)))))
+        return CoupledMatrix(self._base_mat, self.topo.pattern, self._pairs, parts)
 
     def _build_union(self):
-        """Union pattern of the base matrix and the couplings, built at the node-pair level: the
-        couplings' node pairs (16 per pair, few distinct) map to 3 x 3 blocks of positions. When
-        a step's node pairs all lie in the last union, that union (and the direct solver's
-        analysis of it) is kept; otherwise it is rebuilt: within a step from the last union and
-        the current pairs, at a step's first rebuild from the base and the current pairs only
-        (so the fill never accumulates every pair ever seen)."""
+        """The couplings' node pairs (16 per pair, few distinct) as a :class:`PairPattern` and
+        each pair's blocks in it. When a step's node pairs all lie in the last pattern, it is
+        kept (and a direct solver's analysis with it); otherwise a new one is made: within a
+        step from the last one and the current pairs, at a step's first from the current pairs
+        only (so the fill never accumulates every pair ever seen)."""
         N = self.model.n_nodes
-        nodes = np.concatenate([c[0] for c in self.coupling]).astype(np.int64)
+        nodes = np.ascontiguousarray(np.concatenate([c[0] for c in self.coupling]), np.int64)
         P = len(nodes)
-        nk = (np.repeat(nodes, 4, axis=1) * N + np.tile(nodes, (1, 4))).ravel()
-        pos = None
-        if self._uk is not None:  # every node pair already in the union: its blocks stand
-            pos = np.searchsorted(self._uk, nk)
-            if not np.array_equal(self._uk[np.minimum(pos, len(self._uk) - 1)], nk):
-                pos = None
-        if pos is None:
-            uk = np.unique(nk)
-            # within a step the union only grows (pairs switch on and off across iterations:
-            # each new union is a new analysis of the factor); a new step starts from its pairs
-            if self._uk is not None and self._union_token == self._step_token:
-                uk = np.union1d(uk, self._uk)
+        have = self._uk is not None
+        # every node pair already in the pattern: its blocks stand. Otherwise a new pattern:
+        # within a step it only grows (pairs switch on and off across iterations: each new
+        # pattern is a new analysis of the factor); a new step starts from its pairs
+        new, uk, pos = pair_keys(nodes, N, self._uk if have else np.zeros(0, np.int64), have,
+                                 self._union_token == self._step_token)
+        if new:
             self.n_patterns += 1
-            self._build_pattern(uk)
-            pos = np.searchsorted(self._uk, nk)
-        # pair p's node pair (a, b) is block block_of[p, 4 a + b] of the union's ``_blockpos``
+            self._uk = uk
+            self._pairs = PairPattern(uk, N)
+        # pair p's node pair (a, b) is key block_of[p, 4 a + b] of the pattern
         block_of = pos.reshape(P, 16)
         self._block_of = []
         o = 0
@@ -332,27 +327,6 @@ class ImplicitIntegrator:
             o += len(c[0])
         self._coupled = [c[0] for c in self.coupling]
         self._union_token = self._step_token
-
-    def _build_pattern(self, uk):
-        """Union of the base pattern and the 3 x 3 blocks of the node pairs ``uk`` (sorted keys
-        a * n_nodes + b); sets the union matrix, the base entries' positions in it and each node
-        pair's block positions."""
-        pat = self.topo.pattern
-        n = pat.n
-        N = self.model.n_nodes
-        fo = pat.free_of
-        comp = np.arange(3)
-        r = fo[3 * (uk // N)[:, None, None] + comp[None, :, None]]
-        c = fo[3 * (uk % N)[:, None, None] + comp[None, None, :]]
-        r, c = np.broadcast_arrays(r, c)
-        valid = (r >= 0) & (c >= 0)
-        indptr, indices, self._pos_base, pos = union_pattern(pat.indptr, pat.indices, r[valid],
-                                                             c[valid])
-        blockpos = np.full(r.shape, -1, np.int64)
-        blockpos[valid] = pos
-        self._u_mat = sp.csc_matrix((np.zeros(len(indices)), indices.astype(np.int32),
-                                     indptr.astype(np.int32)), shape=(n, n))
-        self._uk, self._blockpos = uk, blockpos
 
     def _merit(self, rf, rg, fscale, kref):
         a = float(np.max(np.abs(rf))) / fscale if rf.size else 0.0

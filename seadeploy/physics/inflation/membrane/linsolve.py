@@ -51,7 +51,7 @@ class LinearSolverSuperLU:
 
     def solve(self, A, b: np.ndarray) -> np.ndarray:
         t0 = time.perf_counter()
-        lu = spla.splu(A, permc_spec=self.permc_spec, options=self.options)
+        lu = spla.splu(_csc(A), permc_spec=self.permc_spec, options=self.options)
         x = lu.solve(b)
         self.n_factor += 1
         self.time_s += time.perf_counter() - t0
@@ -70,10 +70,16 @@ class LinearSolverSpsolve:
 
     def solve(self, A, b):
         t0 = time.perf_counter()
-        x = spla.spsolve(A, b)
+        x = spla.spsolve(_csc(A), b)
         self.n_factor += 1
         self.time_s += time.perf_counter() - t0
         return x
+
+
+def _csc(A):
+    """``A`` as a scipy matrix: a :class:`~.assembly.CoupledMatrix` (base + contact couplings)
+    as its scalar CSC sum."""
+    return A.tocsc() if A.format == "coupled" else A
 
 
 def checked_or_fallback(solver, A, b, x, t0):
