@@ -17,6 +17,10 @@ pressure block) get a unit diagonal and decouple.
 :class:`LinearSolverBlockLDL` keeps the ordering and the symbolic factorisation while the block
 pattern stays inside the one analysed (each Newton iteration is a numeric factorisation only);
 a solve whose residual is not at round-off is redone with SuperLU, as the scalar LDL does.
+A :class:`~.assembly.CoupledMatrix` (the base matrix and the contact couplings apart) is read
+in its parts: the base's entries are mapped to their blocks once per topology, a new contact
+pattern is a merge of its node pairs into the base's block pattern, and each iteration adds
+the base and then the couplings into the block array, as the scalar sum adds them.
 """
 
 from __future__ import annotations

@@ -136,7 +136,7 @@ class ImplicitIntegrator:
         self._coupled: list = []  # per coupling: the node quadruples the block maps are for
         self._uk = None
         self._pairs: PairPattern | None = None
-        self.n_patterns = 0  # contact union patterns built (each a new analysis of the factor)
+        self.n_patterns = 0  # contact pair patterns made (each a new analysis of the factor)
         self.hydro = next((e for e in effects if hasattr(e, "bind")), None)
 
     # topology ---------------------------------------------------------------------
