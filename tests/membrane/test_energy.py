@@ -136,3 +136,38 @@ def test_orthotropic_stiffness_along_axis():
     _, area = _setup()
     e = 0.5 * (1.001**2 - 1)
     assert W == pytest.approx(0.5 * D[0, 0] * e**2 * area[0] * H_M, rel=1e-12)
+
+
+def test_a_stress_free_element_keeps_its_stiffness():
+    """An element at its exact rest shape carries no stress. Under the plane-stress law it still
+    has its full material stiffness, D (as central differences of the gradient show). Under a
+    relaxed law, compressed below the smoothing band, it is slack: no force and no stiffness.
+    The kernel skips the work of such stress-free elements, but only where the stiffness
+    vanishes too."""
+    rest = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]) * 1e-2  # F = I exactly
+    Dminv, area = en.element_rest_frames(rest, TRIS, np.array([(1.0, 0.0, 0.0)]))
+    D = en.svk_voigt_matrix(E_PA, E_PA, NU)
+
+    def ev(x, law, mode):
+        g = np.zeros_like(x)
+        hv = np.full((1, 9, 9), np.nan)
+        s1 = np.zeros(1)
+        W = en.membrane_eval(x, TRIS, Dminv, area, np.array([H_M]), law, E_PA, NU, 1e-6, D, mode,
+                             g, hv, s1)
+        return W, g.ravel(), hv[0]
+
+    W, g, H = ev(rest.copy(), en.LAW_SVK, 2)
+    assert W == 0.0 and np.abs(g).max() == 0.0
+    h = 1e-9
+    Hfd = np.zeros((9, 9))
+    for k in range(9):
+        xp, xm = rest.copy(), rest.copy()
+        xp.flat[k] += h
+        xm.flat[k] -= h
+        Hfd[:, k] = (ev(xp, en.LAW_SVK, 1)[1] - ev(xm, en.LAW_SVK, 1)[1]) / (2 * h)
+    # in-plane stiffness of the order E t (2e4 N/m here), and the analytic one equals it
+    assert np.abs(Hfd).max() > 1e3
+    assert np.abs(Hfd - H).max() < 1e-4 * np.abs(Hfd).max()
+    slack = rest * [0.99, 0.995, 1.0]
+    W, g, H = ev(slack, en.LAW_SVK_TF, 2)
+    assert W == 0.0 and np.abs(g).max() == 0.0 and np.abs(H).max() == 0.0

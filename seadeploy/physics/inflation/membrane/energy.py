@@ -310,6 +310,20 @@ def _membrane_loop(x, tris, Dminv, area, thick, law, E, nu, delta, D, mode, grad
             continue
         s1 = 0.5 * (S[0, 0] + S[1, 1]) + math.sqrt(0.25 * (S[0, 0] - S[1, 1]) ** 2 + S[0, 1] ** 2)
         stress1[e] = s1
+        if S[0, 0] == 0.0 and S[0, 1] == 0.0 and S[1, 1] == 0.0:
+            # a stress-free element (slack film under a relaxed law: most of a folded tube)
+            # adds nothing to the gradient; with no material stiffness either its Hessian is
+            # zero (an unstrained St. Venant-Kirchhoff element keeps its stiffness)
+            if mode < 2:
+                continue
+            stiff = False
+            for k in range(3):
+                for q in range(3):
+                    if CC[k, q] != 0.0:
+                        stiff = True
+            if not stiff:
+                hv[e, :, :] = 0.0
+                continue
         nodes = (i0, i1, i2)
         for a in range(3):
             na = nodes[a]
