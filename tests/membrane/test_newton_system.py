@@ -120,3 +120,28 @@ def test_a_tangent_left_out_shows(monkeypatch, kernel):
     monkeypatch.setattr(it if kernel == "add_pressure_hessian" else ft, kernel, lambda *a: None)
     err = _model_errors(SMOOTH, "air")
     assert not _linear_in_eps(err), err
+
+
+def test_newton_merit_is_the_largest_scaled_residual_and_nan_for_a_nan_residual():
+    """The merit Newton's line search compares: the largest force residual over its scale and
+    the largest control-volume residual as a pressure, vented groups left out. A NaN residual
+    (an iterate with a touching contact pair) must give NaN, so that the iterate is rejected."""
+    from seadeploy.physics.inflation.membrane.integrators import merit
+
+    rf = np.array([0.5, -2.0, 1.0])
+    rg = np.array([1e-9, -3e-9, 5.0])
+    vented = np.array([False, False, True])
+    kref = np.array([2.2e9, 2.2e9, 2.2e9])
+    vol = np.array([1e-5, 2e-5, 1e-5])
+    # forces: 2.0 / 4 = 0.5; pressures: max(1e-9 * 2.2e9 / 1e-5, 3e-9 * 2.2e9 / 2e-5) / 1e4
+    expect = max(0.5, max(1e-9 * 2.2e9 / 1e-5, 3e-9 * 2.2e9 / 2e-5) / 1e4)
+    assert merit(rf, rg, vented, kref, vol, 4.0, 1e4) == pytest.approx(expect, rel=1e-15)
+    assert expect > 0.5  # the pressure residual decides here; the vented group's 5.0 does not
+    bad = rf.copy()
+    bad[1] = np.nan
+    assert np.isnan(merit(bad, rg, vented, kref, vol, 4.0, 1e4))
+    bad_g = rg.copy()
+    bad_g[0] = np.nan
+    assert np.isnan(merit(rf, bad_g, vented, kref, vol, 4.0, 1e4))
+    bad_g[:] = [1e-9, -3e-9, np.nan]  # a vented group's NaN is left out with it
+    assert merit(rf, bad_g, vented, kref, vol, 4.0, 1e4) == pytest.approx(expect, rel=1e-15)

@@ -30,6 +30,7 @@ import os
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from seadeploy.physics.inflation.membrane.assembly import (
     CoupledMatrix,
@@ -58,6 +59,28 @@ __all__ = ["MembraneState", "StepControl", "ImplicitIntegrator"]
 
 _DEBUG = bool(os.environ.get("SEADEPLOY_MEMBRANE_DEBUG"))
 
+
+
+@njit(cache=True)
+def merit(rf, rg, vented, kref, vol, fscale, pressure_scale_Pa):
+    """Newton's merit: the largest force residual over ``fscale`` and the largest control-volume
+    residual (as a pressure, ``rg K / V``) over ``pressure_scale_Pa``, vented groups left out;
+    NaN if any residual is NaN (the iterate is then rejected)."""
+    a = 0.0
+    for i in range(rf.shape[0]):
+        v = abs(rf[i])
+        if math.isnan(v):
+            return math.nan
+        a = max(a, v)
+    b = 0.0
+    for g in range(rg.shape[0]):
+        if vented[g]:
+            continue
+        v = abs(rg[g] * kref[g] / max(vol[g], 1e-30))
+        if math.isnan(v):
+            return math.nan
+        b = max(b, v)
+    return max(a / fscale, b / pressure_scale_Pa)
 
 @dataclass
 class MembraneState:
@@ -329,10 +352,7 @@ class ImplicitIntegrator:
         self._union_token = self._step_token
 
     def _merit(self, rf, rg, fscale, kref):
-        a = float(np.max(np.abs(rf))) / fscale if rf.size else 0.0
-        rg = np.where(self.vented, 0.0, rg)
-        b = float(np.max(np.abs(rg * kref / np.maximum(self.vol, 1e-30)), initial=0.0)) / self.ctl.pressure_scale_Pa
-        return max(a, b)
+        return merit(rf, rg, self.vented, kref, self.vol, fscale, self.ctl.pressure_scale_Pa)
 
     # step -------------------------------------------------------------------------
     def begin_step(self, st: MembraneState, dt: float, scheme: str):
@@ -405,7 +425,7 @@ class ImplicitIntegrator:
             stats.newton_iterations += 1
             rhs = np.concatenate([-self.rf, rg * Ps])
             base_diag = self.data[pat.diag_pos].copy()
-            dmean = float(np.mean(np.abs(base_diag))) if base_diag.size else 1.0
+            dmean = None  # the damping's scale, needed only if the undamped step fails
             accepted = False
             # the full Newton step's trial also assembles the matrix (it is accepted most of the
             # time, and then the next iteration needs no second evaluation at the same point);
@@ -418,7 +438,9 @@ class ImplicitIntegrator:
                     self._residual(x, p, x_hat, x_hat_v, alpha, m_pred, dm_dp, None, dt, en, True)
                     base_diag = self.data[pat.diag_pos].copy()
                     mat_at_x = True
-                self.data[pat.diag_pos] = base_diag + mu * dmean
+                if mu > 0.0 and dmean is None:
+                    dmean = float(np.mean(np.abs(base_diag))) if base_diag.size else 1.0
+                self.data[pat.diag_pos] = base_diag + mu * dmean if mu > 0.0 else base_diag
                 sol = self.solver.solve(self._matrix(), rhs)
                 stats.linear_solves += 1
                 if not np.all(np.isfinite(sol)):
