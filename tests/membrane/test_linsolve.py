@@ -98,3 +98,30 @@ def test_union_pattern_is_the_set_union_and_places_every_entry():
     base_col = np.repeat(np.arange(n), np.diff(base.indptr))
     assert np.array_equal(indices[pos_old], base.indices) and np.array_equal(col_of[pos_old], base_col)
     assert np.array_equal(indices[pos_new], rows) and np.array_equal(col_of[pos_new], cols)
+
+
+@pytest.mark.parametrize("fmt", ["csc", "csr", "coo"])
+def test_a_wrong_solution_is_caught_and_solved_again(fmt):
+    """The solvers' check computes ``A x - b`` itself (a kernel for CSC matrices): a finite but
+    wrong solution is caught and solved again with the fallback, a right one is kept."""
+    from seadeploy.physics.inflation.membrane.linsolve import checked_or_fallback
+
+    rng = np.random.default_rng(12)
+    n = 30
+    R = sp.random(n, n, density=0.2, random_state=3)
+    A = ((R + R.T) + n * sp.eye(n)).asformat(fmt)
+    b = rng.normal(size=n)
+    x = np.linalg.solve(A.toarray(), b)
+
+    class Solver:
+        rtol = 1e-9
+        n_fallback = 0
+        time_s = 0.0
+        fallback = make_linear_solver("superlu")
+
+    s = Solver()
+    assert checked_or_fallback(s, A, b, x, 0.0) is x and s.n_fallback == 0
+    wrong = x.copy()
+    wrong[7] += 1e-6 * np.abs(x).max()
+    fixed = checked_or_fallback(s, A, b, wrong, 0.0)
+    assert s.n_fallback == 1 and np.allclose(fixed, x, rtol=1e-10, atol=1e-12)

@@ -18,7 +18,7 @@ from numba import njit
 
 __all__ = ["Pattern", "build_pattern", "scatter_elements", "scatter_diag", "gather_free",
            "scatter_node_blocks", "scatter_coupling_blocks", "union_pattern", "lower_bound",
-           "PairPattern", "CoupledMatrix", "apply_couplings", "pair_keys"]
+           "PairPattern", "CoupledMatrix", "apply_couplings", "pair_keys", "csc_residual"]
 
 
 @dataclass
@@ -201,6 +201,17 @@ def apply_couplings(y, x, free_of, nodes, w, nrm, k):
                 f = free_of[3 * nodes[p, a] + c]
                 if f >= 0:
                     y[f] += s * w[p, a] * nrm[p, c]
+
+
+@njit(cache=True)
+def csc_residual(indptr, indices, data, x, b):
+    """``A x - b`` of the CSC matrix ``(data, indices, indptr)``."""
+    y = -b
+    for j in range(indptr.shape[0] - 1):
+        xj = x[j]
+        for p in range(indptr[j], indptr[j + 1]):
+            y[indices[p]] += data[p] * xj
+    return y
 
 
 @njit(cache=True)
@@ -388,7 +399,12 @@ class CoupledMatrix:
         return self.tocsc().toarray()
 
     def __matmul__(self, x: np.ndarray) -> np.ndarray:
-        y = self.base @ x
+        return self.residual(x, np.zeros(self.shape[0]))
+
+    def residual(self, x: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """``A x - b`` (the linear solvers' check), without forming the sum."""
+        base = self.base
+        y = csc_residual(base.indptr, base.indices, base.data, x, b)
         fo = self.pattern.free_of
         for nodes, _block_of, w, nrm, k in self.couplings:
             apply_couplings(y, x, fo, nodes, w, nrm, k)

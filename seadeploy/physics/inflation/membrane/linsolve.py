@@ -23,6 +23,8 @@ import numpy as np
 import scipy.sparse.linalg as spla
 from threadpoolctl import threadpool_limits
 
+from seadeploy.physics.inflation.membrane.assembly import csc_residual
+
 __all__ = ["LinearSolverLDL", "LinearSolverSuperLU", "LinearSolverSpsolve", "make_linear_solver",
            "blas_pinned", "checked_or_fallback"]
 
@@ -77,16 +79,25 @@ class LinearSolverSpsolve:
 
 
 def _csc(A):
-    """``A`` as a scipy matrix: a :class:`~.assembly.CoupledMatrix` (base + contact couplings)
-    as its scalar CSC sum."""
-    return A.tocsc() if A.format == "coupled" else A
+    """``A`` as a CSC matrix (SuperLU's own format); a :class:`~.assembly.CoupledMatrix` (base
+    and contact couplings) as its scalar sum."""
+    return A if A.format == "csc" else A.tocsc()
+
+
+def _residual(A, x, b):
+    """``A x - b``: a CSC matrix's and a coupled one's in one pass of a kernel each."""
+    if A.format == "coupled":
+        return A.residual(x, b)
+    if A.format == "csc":
+        return csc_residual(A.indptr, A.indices, A.data, x, b)
+    return A @ x - b
 
 
 def checked_or_fallback(solver, A, b, x, t0):
     """``x`` when it solves ``A x = b`` to ``solver.rtol`` (finite, residual at round-off), else
     ``solver.fallback``'s solve (counted in ``n_fallback``); adds the time since ``t0``."""
     if x is None or not np.all(np.isfinite(x)) or (
-            np.linalg.norm(A @ x - b) > solver.rtol * max(np.linalg.norm(b), 1e-300)):
+            np.linalg.norm(_residual(A, x, b)) > solver.rtol * max(np.linalg.norm(b), 1e-300)):
         solver.n_fallback += 1
         solver.time_s += time.perf_counter() - t0
         return solver.fallback.solve(A, b)
