@@ -317,6 +317,28 @@ def _within(x, nodes, kinds, reach, move, move_max, d_ref, out):
 
 
 @njit(cache=True)
+def _active(k, nodes, w, nrm):
+    """The pairs with a tangent (``k != 0``): their nodes, weights, separations and stiffness."""
+    n = 0
+    for q in range(k.shape[0]):
+        if k[q] != 0.0:
+            n += 1
+    on_nodes = np.empty((n, 4), np.int64)
+    on_w = np.empty((n, 4))
+    on_nrm = np.empty((n, 3))
+    on_k = np.empty(n)
+    j = 0
+    for q in range(k.shape[0]):
+        if k[q] != 0.0:
+            on_nodes[j] = nodes[q]
+            on_w[j] = w[q]
+            on_nrm[j] = nrm[q]
+            on_k[j] = k[q]
+            j += 1
+    return on_nodes, on_w, on_nrm, on_k
+
+
+@njit(cache=True)
 def _max_path(x0, x, dx):
     """Largest distance from x0 any node reaches along x -> x + dx (bound)."""
     m = 0.0
@@ -554,9 +576,9 @@ class EffectBarrierContact(MembraneEffect):
             ctx.g[0, 0] = math.nan  # a touching pair: this iterate is rejected
         # only pairs within dhat carry a tangent: the tracked ones beyond it (most of them) would
         # fill the factor with explicit zeros (4x the base pattern's entries, 10x its factor time)
-        on = np.flatnonzero(self.k)
-        if len(on):
-            ctx.coupling.append((self.nodes[on], self.w[on], self.nrm[on], self.k[on]))
+        on = _active(self.k, self.nodes, self.w, self.nrm)
+        if len(on[0]):
+            ctx.coupling.append(on)
         if self.z_bed is not None:
             e += seabed_kernel(ctx.x, self.z_bed, self.k_bed, ctx.g, ctx.blocks, ctx.block_active)
         ctx.energy["contact"] = e
