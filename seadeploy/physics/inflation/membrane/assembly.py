@@ -215,11 +215,11 @@ def csc_residual(indptr, indices, data, x, b):
 
 
 @njit(cache=True)
-def pair_keys(nodes, n_nodes, keys, have, merge):
+def pair_keys(nodes, n_nodes, keys, merge):
     """Node-pair keys ``a * n_nodes + b`` of the quadruples ``nodes`` (P, 4), 16 per pair. With
-    ``have`` and every key in the sorted ``keys``: ``(False, keys, pos)``, ``pos`` (P * 16) their
-    positions; otherwise ``(True, new, pos)`` with ``new`` the sorted distinct keys (merged with
-    ``keys`` if ``merge``)."""
+    every key in the sorted ``keys`` (none when it is empty): ``(False, keys, pos)``, ``pos``
+    (P * 16) their positions; otherwise ``(True, new, pos)`` with ``new`` the sorted distinct
+    keys (merged with ``keys`` if ``merge``)."""
     P = nodes.shape[0]
     nk = np.empty(16 * P, np.int64)
     for p in range(P):
@@ -227,7 +227,7 @@ def pair_keys(nodes, n_nodes, keys, have, merge):
             for b in range(4):
                 nk[16 * p + 4 * a + b] = nodes[p, a] * n_nodes + nodes[p, b]
     pos = np.empty(16 * P, np.int64)
-    if have and keys.shape[0] > 0:
+    if keys.shape[0] > 0:
         hi = keys.shape[0] - 1
         found = True
         for e in range(16 * P):
@@ -239,7 +239,7 @@ def pair_keys(nodes, n_nodes, keys, have, merge):
         if found:
             return False, keys, pos
     srt = np.sort(nk)
-    m = keys.shape[0] if (have and merge) else 0
+    m = keys.shape[0] if merge else 0
     new = np.empty(srt.shape[0] + m, np.int64)
     q, i, j = 0, 0, 0
     while i < srt.shape[0] or j < m:

@@ -42,8 +42,9 @@ from seadeploy.physics.inflation.membrane.linsolve import (
     checked_or_fallback,
 )
 
-__all__ = ["LinearSolverBlockLDL", "dof_blocks", "REORDER_FILL"]
+__all__ = ["LinearSolverBlockLDL", "dof_blocks", "give_blocks", "REORDER_FILL"]
 
+_UNSET = object()  # no pair pattern mapped yet (None is a matrix without contact pairs)
 REORDER_FILL = 1.1  # a kept ordering may factor a new pattern with this much more fill per entry
 
 
@@ -69,6 +70,13 @@ def dof_blocks(free_of: np.ndarray, n_free: int, n_border: int):
     block[n_free:] = nb + g // 3
     comp[n_free:] = g % 3
     return block, comp, nb
+
+
+def give_blocks(solver, pat) -> None:
+    """Hand a block solver the node blocks of the unknowns of pattern ``pat`` (a scalar solver
+    needs none)."""
+    if hasattr(solver, "set_blocks"):
+        solver.set_blocks(*dof_blocks(pat.free_of, pat.n_free, pat.n_border))
 
 
 @njit(cache=True)
@@ -226,17 +234,6 @@ def _solve(n, Lp, Li, Lx, Dinv, x):
 
 
 @njit(cache=True)
-def _scatter(Ax, data, src, slot, ca, cb, pad_slot, pad_c):
-    """The stored entries into the upper block array (duplicates add up); a unit diagonal
-    where no unknown is."""
-    Ax[:] = 0.0
-    for e in range(src.shape[0]):
-        Ax[slot[e], ca[e], cb[e]] += data[src[e]]
-    for k in range(pad_slot.shape[0]):
-        Ax[pad_slot[k], pad_c[k], pad_c[k]] = 1.0
-
-
-@njit(cache=True)
 def _block_pattern(indptr, indices, block, nbt, col_ptr, cols):
     """Block pattern of a (structurally symmetric) CSC matrix: per block column, its sorted
     block rows, the diagonal included. ``cols[col_ptr[b]:col_ptr[b + 1]]`` are block b's
@@ -278,46 +275,21 @@ def _within(ptr, idx, ptr0, idx0):
 
 
 @njit(cache=True)
-def _entry_map(indptr, indices, pos, comp, Ap, Ai, csr):
-    """For each stored entry in the upper blocks (both triangles of a diagonal block): its
-    index, its block slot in the permuted upper pattern and its two components."""
-    n = indptr.shape[0] - 1
-    m = indices.shape[0]
-    src = np.empty(m, np.int64)
-    slot = np.empty(m, np.int64)
-    ca = np.empty(m, np.int64)
-    cb = np.empty(m, np.int64)
-    q = 0
-    for j in range(n):
-        for p in range(indptr[j], indptr[j + 1]):
-            r, c = (j, indices[p]) if csr else (indices[p], j)
-            pr, pc = pos[r], pos[c]
-            if pr > pc:
-                continue
-            src[q] = p
-            slot[q] = lower_bound(Ai, Ap[pc], Ap[pc + 1] - 1, pr)
-            ca[q] = comp[r]
-            cb[q] = comp[c]
-            q += 1
-    return src[:q], slot[:q], ca[:q], cb[:q]
-
-
-@njit(cache=True)
-def _entry_blocks(indptr, indices, block, comp, ptr0, idx0):
-    """For each stored entry of a CSC matrix whose block pattern is ``(ptr0, idx0)``: the index
-    of its block in that pattern and its two components."""
+def _entry_blocks(indptr, indices, block, comp, ptr0, idx0, csr):
+    """For each stored entry of a CSC (or, ``csr``, CSR) matrix whose block pattern is
+    ``(ptr0, idx0)``: the index of its block in that pattern and its two components."""
     n = indptr.shape[0] - 1
     m = indices.shape[0]
     eq = np.empty(m, np.int64)
     ca = np.empty(m, np.int64)
     cb = np.empty(m, np.int64)
     for j in range(n):
-        bc = block[j]
         for p in range(indptr[j], indptr[j + 1]):
-            r = indices[p]
+            r, c = (j, indices[p]) if csr else (indices[p], j)
+            bc = block[c]
             eq[p] = lower_bound(idx0, ptr0[bc], ptr0[bc + 1] - 1, block[r])
             ca[p] = comp[r]
-            cb[p] = comp[j]
+            cb[p] = comp[c]
     return eq, ca, cb
 
 
@@ -364,9 +336,9 @@ def _pair_slots(keys, n_nodes, free_of, block, comp, iperm, Ap, Ai):
 
 
 @njit(cache=True)
-def _scatter_split(Ax, data, slot, ca, cb, pad_slot, pad_c):
-    """The base matrix's entries into the upper block array at their slots (-1: skipped), and a
-    unit diagonal where no unknown is (the couplings are added after)."""
+def _scatter(Ax, data, slot, ca, cb, pad_slot, pad_c):
+    """The stored entries into the upper block array at their slots (-1: skipped; duplicates
+    add up), and a unit diagonal where no unknown is (contact couplings are added after)."""
     Ax[:] = 0.0
     for e in range(data.shape[0]):
         s = slot[e]
@@ -403,13 +375,13 @@ class LinearSolverBlockLDL:
         self.n_fallback = 0
         self.time_s = 0.0
         self._block = None
-        self._src = None
         self._analysed = False
         self._iperm = None
         self.n_order = 0
         self._base_src = None
-        self._pairs_src = None
+        self._pairs_src = _UNSET
         self._slots_gen = -1
+        self._nb_src = None
 
     def set_blocks(self, block: np.ndarray, comp: np.ndarray, n_node_blocks: int) -> None:
         """Block and component (0-2) of every unknown; the blocks from ``n_node_blocks`` on
@@ -424,12 +396,12 @@ class LinearSolverBlockLDL:
         self._cols = order.astype(np.int64)
         self._col_ptr = np.zeros(self._nbt + 1, np.int64)
         np.cumsum(np.bincount(self._block, minlength=self._nbt), out=self._col_ptr[1:])
-        self._src = None
         self._analysed = False
         self._iperm = None
         self._base_src = None
-        self._pairs_src = None
+        self._pairs_src = _UNSET
         self._slots_gen = -1
+        self._nb_src = None
 
     # analysis ---------------------------------------------------------------------------
     @staticmethod
@@ -452,10 +424,6 @@ class LinearSolverBlockLDL:
         ordering is kept while it factors the new pattern with little more fill per entry than
         it had when computed (contact pairs come and go a few at a time); otherwise AMD anew."""
         nbt, n_node = self._nbt, self._n_node
-        # maps into the last analysis go stale: the scalar path's entry map, the coupled path's
-        # pair pattern (whose blocks must be checked against the new analysis)
-        self._src = None
-        self._pairs_src = None
         bc = np.repeat(np.arange(nbt, dtype=np.int64), np.diff(ptr))
         sym = None
         if self._iperm is not None:
@@ -493,54 +461,35 @@ class LinearSolverBlockLDL:
         self._pos = iperm[self._block]
         self.n_analyse += 1
 
-    def _map(self, A):
-        """Where each stored entry of ``A`` goes in the block array (a new analysis when the
-        block pattern leaves the analysed one); cached on ``A``'s index arrays."""
-        src = (A.format, A.indptr, A.indices)
-        c = self._src
-        if c is not None and c[0] == src[0] and ((c[1] is src[1] and c[2] is src[2]) or (
+    def _map(self, base, pairs, free_of):
+        """The maps of a matrix given as ``base`` (CSC or CSR) and the contact node ``pairs``
+        (a :class:`~.assembly.PairPattern`, or None): the base's entries to their blocks (once
+        per base pattern), the pairs merged into the base's block pattern (once per pair
+        pattern; a new analysis only when the merged pattern leaves the analysed one), and
+        both into the analysis's slots (once per analysis)."""
+        c = self._base_src
+        src = (base.format, base.indptr, base.indices)
+        if c is None or c[0] != src[0] or not ((c[1] is src[1] and c[2] is src[2]) or (
                 len(c[1]) == len(src[1]) and len(c[2]) == len(src[2])
                 and np.array_equal(c[1], src[1]) and np.array_equal(c[2], src[2]))):
-            return
-        # a CSR matrix's arrays read as CSC are its transpose: the same block pattern here
-        ptr, idx = _block_pattern(A.indptr, A.indices, self._block, self._nbt, self._col_ptr,
-                                  self._cols)
-        if not self._analysed or not _within(ptr, idx, *self._bpat):
-            self._analyse(ptr, idx)
-            self._analysed = True
-        self._emap = _entry_map(A.indptr, A.indices, self._pos, self._comp, self._Ap, self._Ai,
-                                A.format == "csr")
-        self._src = src
-
-    def _map_coupled(self, A):
-        """The maps of a :class:`~.assembly.CoupledMatrix`: its base's entries to their blocks
-        (once per base pattern), its node pairs merged into the base's block pattern (once per
-        pair pattern: a new analysis only when they leave the analysed one), and both into the
-        analysis's slots."""
-        base = A.base
-        c = self._base_src
-        if c is None or not ((c[0] is base.indptr and c[1] is base.indices) or (
-                len(c[0]) == len(base.indptr) and len(c[1]) == len(base.indices)
-                and np.array_equal(c[0], base.indptr) and np.array_equal(c[1], base.indices))):
+            # a CSR matrix's arrays read as CSC are its transpose: the same block pattern here
             ptr0, idx0 = _block_pattern(base.indptr, base.indices, self._block, self._nbt,
                                         self._col_ptr, self._cols)
             self._base_bpat = (ptr0, idx0)
             self._base_eq = _entry_blocks(base.indptr, base.indices, self._block, self._comp,
-                                          ptr0, idx0)
-            fo = A.pattern.free_of.reshape(-1, 3)
-            free = fo >= 0
-            self._node_block = np.full(len(fo), -1, np.int64)
-            has = np.flatnonzero(free.any(axis=1))
-            self._node_block[has] = self._block[fo[has, np.argmax(free[has], axis=1)]]
-            self._base_src = (base.indptr, base.indices)
-            self._pairs_src = None
+                                          ptr0, idx0, base.format == "csr")
+            self._base_src = src
+            self._pairs_src = _UNSET
             self._slots_gen = -1
-        pairs = A.pairs
         if pairs is not self._pairs_src:
-            keys, N = pairs.keys, pairs.n_nodes
-            ba, bb = self._node_block[keys // N], self._node_block[keys % N]
-            ok = (ba >= 0) & (bb >= 0)
-            ptr, idx, _, _ = union_pattern(*self._base_bpat, ba[ok], bb[ok])
+            if pairs is None:
+                ptr, idx = self._base_bpat
+            else:
+                nb = self._node_blocks(free_of)
+                keys, N = pairs.keys, pairs.n_nodes
+                ba, bb = nb[keys // N], nb[keys % N]
+                ok = (ba >= 0) & (bb >= 0)
+                ptr, idx, _, _ = union_pattern(*self._base_bpat, ba[ok], bb[ok])
             if not self._analysed or not _within(ptr, idx, *self._bpat):
                 self._analyse(ptr, idx)
                 self._analysed = True
@@ -550,30 +499,38 @@ class LinearSolverBlockLDL:
             self._base_slot = _entry_slots(*self._base_bpat, self._base_eq[0], self._iperm,
                                            self._Ap, self._Ai)
             self._slots_gen = self.n_analyse
-            self._pair_pos = None
-        if self._pair_pos is None:
-            self._pair_pos = _pair_slots(pairs.keys, pairs.n_nodes, A.pattern.free_of,
-                                         self._block, self._comp, self._iperm, self._Ap, self._Ai)
+        if pairs is not None and self._pair_pos is None:
+            self._pair_pos = _pair_slots(pairs.keys, pairs.n_nodes, free_of, self._block,
+                                         self._comp, self._iperm, self._Ap, self._Ai)
+
+    def _node_blocks(self, free_of):
+        """Block of each node's DOFs (-1 for a node without one), from the DOF map."""
+        if self._nb_src is not free_of:
+            fo = free_of.reshape(-1, 3)
+            free = fo >= 0
+            nb = np.full(len(fo), -1, np.int64)
+            has = np.flatnonzero(free.any(axis=1))
+            nb[has] = self._block[fo[has, np.argmax(free[has], axis=1)]]
+            self._nb, self._nb_src = nb, free_of
+        return self._nb
 
     # solve ------------------------------------------------------------------------------
     def solve(self, A, b: np.ndarray) -> np.ndarray:
         if self._block is None or len(self._block) != A.shape[0]:
             return self._scalar.solve(A, b)
         t0 = time.perf_counter()
-        if A.format == "coupled":
-            # the base through its blocks' slots, then each coupling's pairs in turn: the same
-            # additions in the same order as the scalar sum (CoupledMatrix.tocsc)
-            self._map_coupled(A)
-            _scatter_split(self._Ax, A.base.data, self._base_slot, *self._base_eq[1:], *self._pad)
+        if A.format not in ("csc", "csr", "coupled"):
+            A = A.tocsc()
+        coupled = A.format == "coupled"
+        base = A.base if coupled else A
+        self._map(base, A.pairs if coupled else None, A.pattern.free_of if coupled else None)
+        # the base through its blocks' slots, then each coupling's pairs in turn: the same
+        # additions in the same order as the scalar sum (CoupledMatrix.tocsc)
+        _scatter(self._Ax, base.data, self._base_slot, *self._base_eq[1:], *self._pad)
+        if coupled:
             flat = self._Ax.reshape(-1)
             for _nodes, block_of, w, nrm, k in A.couplings:
                 scatter_coupling_blocks(flat, block_of, self._pair_pos, w, nrm, k)
-        else:
-            if A.format not in ("csc", "csr"):
-                A = A.tocsc()
-            self._map(A)
-            src, slot, ca, cb = self._emap
-            _scatter(self._Ax, A.data, src, slot, ca, cb, *self._pad)
         nbt = self._nbt
         y, flag, stack, pattern, nxt = self._work
         ok = _factor(nbt, self._Ap, self._Ai, self._Ax, self._parent, self._Lp, self._Li, self._Lx,

@@ -41,7 +41,7 @@ from seadeploy.physics.inflation.membrane.assembly import (
     scatter_elements,
     scatter_node_blocks,
 )
-from seadeploy.physics.inflation.membrane.blockldl import dof_blocks
+from seadeploy.physics.inflation.membrane.blockldl import give_blocks
 from seadeploy.physics.inflation.membrane.builder import MembraneModel, Topology, build_topology
 from seadeploy.physics.inflation.membrane.effects.base import EffectContext, EffectSet
 from seadeploy.physics.inflation.membrane.energy import membrane_eval
@@ -58,7 +58,6 @@ from seadeploy.physics.inflation.membrane.volume import (
 __all__ = ["MembraneState", "StepControl", "ImplicitIntegrator"]
 
 _DEBUG = bool(os.environ.get("SEADEPLOY_MEMBRANE_DEBUG"))
-
 
 
 @njit(cache=True)
@@ -81,6 +80,7 @@ def merit(rf, rg, vented, kref, vol, fscale, pressure_scale_Pa):
             return math.nan
         b = max(b, v)
     return max(a / fscale, b / pressure_scale_Pa)
+
 
 @dataclass
 class MembraneState:
@@ -157,7 +157,6 @@ class ImplicitIntegrator:
         self._union_token = -1
         self._block_of: list = []  # per coupling: its pairs' node-pair blocks (P, 16)
         self._coupled: list = []  # per coupling: the node quadruples the block maps are for
-        self._uk = None
         self._pairs: PairPattern | None = None
         self.n_patterns = 0  # contact pair patterns made (each a new analysis of the factor)
         self.hydro = next((e for e in effects if hasattr(e, "bind")), None)
@@ -166,8 +165,7 @@ class ImplicitIntegrator:
     def set_topology(self, held: tuple) -> Topology:
         self.topo = build_topology(self.model, held, bordered=True, tie_flow=self.tie_flow)
         pat = self.topo.pattern
-        if hasattr(self.solver, "set_blocks"):  # a block solver: the unknowns' node blocks
-            self.solver.set_blocks(*dof_blocks(pat.free_of, pat.n_free, pat.n_border))
+        give_blocks(self.solver, pat)
         self.hv = np.zeros((len(self.topo.vol_tris), 9, 9))
         self._orifice_ga = np.array([o[0] for o in self.topo.orifices], np.int64)
         self._orifice_gb = np.array([o[1] for o in self.topo.orifices], np.int64)
@@ -182,7 +180,7 @@ class ImplicitIntegrator:
         # the unions merge into the base pattern column by column: it must be sorted CSC
         bcol = np.repeat(np.arange(pat.n, dtype=np.int64), np.diff(pat.indptr))
         assert np.all(np.diff(bcol * pat.n + pat.indices) > 0), "base pattern must be sorted CSC"
-        self._uk = None
+        self._pairs = None
         return self.topo
 
     def volumes(self, x: np.ndarray) -> np.ndarray:
@@ -331,15 +329,13 @@ class ImplicitIntegrator:
         N = self.model.n_nodes
         nodes = np.ascontiguousarray(np.concatenate([c[0] for c in self.coupling]), np.int64)
         P = len(nodes)
-        have = self._uk is not None
         # every node pair already in the pattern: its blocks stand. Otherwise a new pattern:
         # within a step it only grows (pairs switch on and off across iterations: each new
         # pattern is a new analysis of the factor); a new step starts from its pairs
-        new, uk, pos = pair_keys(nodes, N, self._uk if have else np.zeros(0, np.int64), have,
-                                 self._union_token == self._step_token)
+        keys = self._pairs.keys if self._pairs is not None else np.zeros(0, np.int64)
+        new, uk, pos = pair_keys(nodes, N, keys, self._union_token == self._step_token)
         if new:
             self.n_patterns += 1
-            self._uk = uk
             self._pairs = PairPattern(uk, N)
         # pair p's node pair (a, b) is key block_of[p, 4 a + b] of the pattern
         block_of = pos.reshape(P, 16)

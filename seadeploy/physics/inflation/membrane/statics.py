@@ -21,7 +21,7 @@ from seadeploy.physics.inflation.membrane.assembly import (
     scatter_diag,
     scatter_elements,
 )
-from seadeploy.physics.inflation.membrane.blockldl import dof_blocks
+from seadeploy.physics.inflation.membrane.blockldl import give_blocks
 from seadeploy.physics.inflation.membrane.builder import MembraneModel, Topology, build_topology
 from seadeploy.physics.inflation.membrane.energy import membrane_eval
 from seadeploy.physics.inflation.membrane.linsolve import blas_pinned, make_linear_solver
@@ -109,8 +109,7 @@ def _solve(model, pressures_Pa, x0_m, topology, load_steps, force_tol_N, max_ite
     group_centroids(x, model.triangles, topo.tri_group, topo.n_groups, origin)
     wk = _Work(model, topo)
     solver = make_linear_solver(linear_solver)
-    if hasattr(solver, "set_blocks"):  # a block solver: the unknowns' node blocks
-        solver.set_blocks(*dof_blocks(pat.free_of, pat.n_free, 0))
+    give_blocks(solver, pat)
     f_scale = max(float(np.max(np.abs(p_final))) * float(np.max(model.node_area_m2)), 1e-30)
     ftol = force_tol_N if force_tol_N is not None else 1e-9 * f_scale
     xtol = 1e-9 * model.mesh.element_size_m
