@@ -394,12 +394,12 @@ class EffectBarrierContact(MembraneEffect):
         self._raw = np.zeros((4096, 2), np.int64)
         self._pairs_found = 0
         self.lb, self.x_lb = np.zeros(0), np.zeros((n, 3))
-        self._keys_sorted = np.zeros(0, np.int64)
         self._move, self._step, self._zero = np.zeros(n), np.zeros(n), np.zeros((n, 3))
         self._move_lb = np.zeros(n)
         self.ccd_lb, self.ccd_n_lb, self.x_ccd_lb = np.zeros(0), 0, np.zeros((n, 3))
         self.patch_keys, self.patch_dhat = np.zeros(0, np.int64), np.zeros(0)
-        self._set(np.zeros((0, 4), np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64))
+        self._set(np.zeros((0, 4), np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64),
+                  np.zeros(0), np.zeros(0, np.int64))
         if x_init_m is not None and exclude_m > 0.0:
             self._guard_patches(np.ascontiguousarray(x_init_m, float), exclude_m, guard_thin)
 
@@ -419,15 +419,10 @@ class EffectBarrierContact(MembraneEffect):
         self.patch_keys = np.ascontiguousarray(keys[keep][order])
         self.patch_dhat = np.minimum(self.dhat, PATCH_FRACTION * dist[keep][order])
 
-    def _set(self, nodes, kinds, keys):
-        self.nodes, self.kinds, self.keys = nodes, kinds, keys
+    def _set(self, nodes, kinds, keys, dhats, keys_sorted):
+        self.nodes, self.kinds, self.keys, self.dhats = nodes, kinds, keys, dhats
+        self._keys_sorted = keys_sorted
         nc = len(nodes)
-        self.dhats = np.full(nc, self.dhat)
-        if len(self.patch_keys) and nc:
-            pk = self.patch_keys
-            pos = np.minimum(np.searchsorted(pk, keys), len(pk) - 1)
-            hit = pk[pos] == keys
-            self.dhats[hit] = self.patch_dhat[pos[hit]]
         self.w = np.zeros((nc, 4))
         self.nrm = np.zeros((nc, 3))
         self.k = np.zeros(nc)
@@ -477,6 +472,16 @@ class EffectBarrierContact(MembraneEffect):
         order = np.argsort(d, kind="stable")
         self.ccd_nodes, self.ccd_kinds, self.ccd_keys, self.ccd_d = (
             nodes[order], kinds[order], keys[order], d[order])
+        # the set's keys in ascending order, and each pair's reach (dhat, or a guarded patch
+        # pair's own: patch_keys sorted): a step's tracked pairs take both from here
+        self.ccd_by_key = np.argsort(self.ccd_keys, kind="stable")
+        self.ccd_keys_sorted = self.ccd_keys[self.ccd_by_key]
+        self.ccd_dhats = np.full(len(nodes), self.dhat)
+        if len(self.patch_keys) and len(nodes):
+            pk = self.patch_keys
+            pos = np.minimum(np.searchsorted(pk, self.ccd_keys_sorted), len(pk) - 1)
+            hit = pk[pos] == self.ccd_keys_sorted
+            self.ccd_dhats[self.ccd_by_key[hit]] = self.patch_dhat[pos[hit]]
         self.x_anchor = x.copy()
         # the CCD kernel's chain of distance bounds (as the barrier kernel's), none yet
         self.ccd_lb, self.ccd_n_lb = np.zeros(len(nodes)), 0
@@ -488,21 +493,24 @@ class EffectBarrierContact(MembraneEffect):
         anchor, the tracked pairs are among them and only their distances are needed."""
         reach = self.dhat + self.margin
         if self.lagged and _max_path(self.x_anchor, x, np.zeros_like(x)) < 0.5 * (self.ccd_reach - reach):
-            nodes, kinds, keys = self.ccd_nodes, self.ccd_kinds, self.ccd_keys
-            d = np.empty(len(nodes))
+            d = np.empty(len(self.ccd_nodes))
             node_moves(x, self.x_anchor, self._move)
-            _distances(x, nodes, kinds, reach, self._move, self.ccd_d, d)  # exact where near
+            _distances(x, self.ccd_nodes, self.ccd_kinds, reach, self._move, self.ccd_d, d)
         else:
-            nodes, kinds, keys, d = self._pairs(x, np.zeros_like(x), self.ccd_reach, self.ccd_reach)
-            self._anchor(x, nodes, kinds, keys, d)
+            self._anchor(x, *self._pairs(x, np.zeros_like(x), self.ccd_reach, self.ccd_reach))
+            d = self.ccd_d  # exact, ascending
+        # the pairs within reach in ascending distance (the order the barrier kernel sums them
+        # in; a stable sort: from the anchor's ascending distances, ties keep the search's order)
         near = d < reach
-        # in ascending distance (the order the barrier kernel sums them in)
-        order = np.argsort(d[near], kind="stable")
-        self._set(nodes[near][order], kinds[near][order], keys[near][order])
-        self._keys_sorted = np.sort(self.keys)
+        sel = np.flatnonzero(near)
+        sel = sel[np.argsort(d[sel], kind="stable")]
+        nodes, kinds, keys, d = self.ccd_nodes[sel], self.ccd_kinds[sel], self.ccd_keys[sel], d[sel]
+        dhats = self.ccd_dhats[sel]
+        keys_sorted = self.ccd_keys_sorted[near[self.ccd_by_key]]
+        self._set(nodes, kinds, keys, dhats, keys_sorted)
         self.x_start = x.copy()
         # the barrier kernel's chain of distance lower bounds starts from the distances here
-        self.lb = d[near][order]
+        self.lb = d
         self.x_lb = x.copy()
         self.lagged = True
 
