@@ -348,15 +348,17 @@ def _scatter(Ax, data, slot, ca, cb, pad_slot, pad_c):
         Ax[pad_slot[k], pad_c[k], pad_c[k]] = 1.0
 
 
-def _amd(n_nodes: int, keys: np.ndarray) -> np.ndarray:
-    """Fill-reducing order of a node graph (sorted keys ``i * n + j``, diagonal included):
-    QDLDL's AMD, read from its factorisation of a diagonally dominant matrix on that graph."""
+def _amd(n_nodes: int, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+    """Fill-reducing order of a node graph given by the upper triangle of its symmetric
+    pattern in CSC order (``rows <= cols``, by column, rows ascending in each, diagonal
+    included): QDLDL's AMD, read from its factorisation of a diagonally dominant matrix on that
+    graph."""
     import qdldl
 
-    i, j = keys // n_nodes, keys % n_nodes
-    up = i <= j
-    vals = np.where(i[up] == j[up], float(n_nodes + 1), 1.0)
-    G = sp.csc_matrix((vals, (i[up], j[up])), shape=(n_nodes, n_nodes))
+    ptr = np.zeros(n_nodes + 1, np.int64)
+    np.cumsum(np.bincount(cols, minlength=n_nodes), out=ptr[1:])
+    vals = np.where(rows == cols, float(n_nodes + 1), 1.0)
+    G = sp.csc_matrix((vals, rows, ptr), shape=(n_nodes, n_nodes))
     return np.asarray(qdldl.Solver(G, upper=True).factors()[2], np.int64)
 
 
@@ -431,9 +433,8 @@ class LinearSolverBlockLDL:
             if sym[4][-1] / len(sym[0]) > REORDER_FILL * self._fill:
                 sym = None
         if sym is None:
-            node = (bc < n_node) & (idx < n_node)
-            perm = (_amd(n_node, idx[node] * n_node + bc[node]) if n_node
-                    else np.zeros(0, np.int64))
+            up = (bc < n_node) & (idx <= bc)  # the node blocks' upper triangle
+            perm = _amd(n_node, idx[up], bc[up]) if n_node else np.zeros(0, np.int64)
             perm = np.r_[perm, np.arange(n_node, nbt)]  # pressure blocks last
             self._iperm = np.empty(nbt, np.int64)
             self._iperm[perm] = np.arange(nbt)
