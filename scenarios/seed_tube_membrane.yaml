@@ -1,6 +1,6 @@
 # The seed tube 1 (REFERENCE §1) on the full membrane / control-volume tier: Z-folded in 3
 # segments, water-filled at 3 ml/s under water with the seed deck's effects (gravity, buoyancy,
-# drag, added mass, contact, wrinkling). ~1 min of wall time at 6 mm elements.
+# drag, added mass, contact, wrinkling). ~30 s of wall time at 6 mm elements.
 scene: inflation
 name: seed_tube_membrane
 depth_m: 0.2
