@@ -111,17 +111,20 @@ def bench_assembly(sizes=(1_000, 10_000, 100_000)):
               f"{t_first - t_num:9.3g} {t_num:9.3g} {topo.pattern.nnz:9d} {t_pat:9.3g}")
 
 
+SEED_EFFECTS = ("wrinkling", "gravity", "buoyancy", "drag", "added_mass", "contact")
+
+
 def _seed_run(t_end_s: float, element_size_m: float, linear_solver: str | None = None,
-              overrides: dict | None = None):
-    """The seed tube filled at 3 ml/s under water with the seed scene's effects; (effects, spec,
-    result)."""
+              overrides: dict | None = None, without: frozenset = frozenset()):
+    """The seed tube filled at 3 ml/s under water with the seed scene's effects, less those
+    named in ``without`` (to see what each costs); (effects, spec, result)."""
     from seadeploy.effects import Effect as E
     from seadeploy.payload.tube import TubeSpec
     from seadeploy.physics.inflation.base import InflationConditions, InflowConstant
     from seadeploy.physics.inflation.membrane.spec import InflationMembraneSpec
     from seadeploy.physics.inflation.membrane.tier import InflationMembrane
 
-    effects = frozenset({E.WRINKLING, E.GRAVITY, E.BUOYANCY, E.DRAG, E.ADDED_MASS, E.CONTACT})
+    effects = frozenset(E(name) for name in SEED_EFFECTS if name not in without)
     spec = InflationMembraneSpec(element_size_m=element_size_m,
                                  **({"linear_solver": linear_solver} if linear_solver else {}),
                                  **(overrides or {}))
@@ -131,8 +134,8 @@ def _seed_run(t_end_s: float, element_size_m: float, linear_solver: str | None =
 
 
 def bench_seed(t_end_s: float, element_size_m: float, linear_solver: str | None = None,
-               overrides: dict | None = None):
-    effects, spec, r = _seed_run(t_end_s, element_size_m, linear_solver, overrides)
+               overrides: dict | None = None, without: frozenset = frozenset()):
+    effects, spec, r = _seed_run(t_end_s, element_size_m, linear_solver, overrides, without)
     print(f"# seed tube 1, 3 ml/s, effects {sorted(map(str, effects))}, element {element_size_m} m, "
           f"linear solver {spec.linear_solver}" + (f", {overrides}" if overrides else ""))
     d = r.diagnostics
@@ -151,18 +154,19 @@ def bench_seed(t_end_s: float, element_size_m: float, linear_solver: str | None 
 SCALING_SIZES_M = (8e-3, 6e-3, 4.5e-3, 3.2e-3, 2.3e-3, 1.45e-3)
 
 
-def bench_scaling(t_end_s: float = 1.5, sizes_m=SCALING_SIZES_M, overrides: dict | None = None):
+def bench_scaling(t_end_s: float = 1.5, sizes_m=SCALING_SIZES_M, overrides: dict | None = None,
+                  without: frozenset = frozenset()):
     """How a whole run's cost grows with the element count: the seed tube's first ``t_end_s``
     (the folded phase and the first chamber's fill) at each element size, one after another in
     one run; the growth as log-log slopes against the element count (Newton iterations per
     simulated second, wall time per iteration, wall over simulated time)."""
-    _seed_run(0.05, sizes_m[0], overrides=overrides)  # compile outside the timings
+    _seed_run(0.05, sizes_m[0], overrides=overrides, without=without)  # compile outside the timings
     rows = []
     print(f"# whole-run scaling: seed tube, first {t_end_s:g} s at each element size")
     print(f"{'element':>8} {'elements':>8} {'steps':>6} {'Newton':>7} {'Newton/s':>9} "
           f"{'ms/Newton':>9} {'linear':>7} {'wall/sim':>8}")
     for h in sizes_m:
-        _e, _s, r = _seed_run(t_end_s, h, overrides=overrides)
+        _e, _s, r = _seed_run(t_end_s, h, overrides=overrides, without=without)
         d = r.diagnostics
         n_el, nit, sim = d["n_elements"], r.newton_iterations, max(r.simulated_s, 1e-9)
         rows.append((n_el, nit / sim, 1e3 * r.wall_s / max(nit, 1), r.wall_s / sim))
@@ -366,7 +370,12 @@ def main():
     ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
                     help="a membrane spec field for the seed run (repeatable), e.g. "
                          "--set newton_force_rtol=1e-2")
+    ap.add_argument("--without", action="append", default=[], choices=SEED_EFFECTS,
+                    metavar="EFFECT",
+                    help="drop one of the seed run's effects (repeatable), to see what it costs: "
+                         + ", ".join(SEED_EFFECTS))
     a = ap.parse_args()
+    without = frozenset(a.without)
     overrides = {}
     for item in a.set:
         key, sep, value = item.partition("=")
@@ -379,7 +388,7 @@ def main():
         bench_explicit()
         bench_explicit_refinement()
     if "seed" in a.sections:
-        bench_seed(a.t_end, a.element_size, a.linear_solver, overrides)
+        bench_seed(a.t_end, a.element_size, a.linear_solver, overrides, without)
     if "scaling" in a.sections:
         sizes = SCALING_SIZES_M
         if a.sizes_mm:
@@ -390,7 +399,7 @@ def main():
                          "comma-separated, e.g. 8,4.5")
             if min(sizes) <= 0.0:
                 ap.error(f"--sizes-mm {a.sizes_mm!r}: element sizes must be positive")
-        bench_scaling(a.window, sizes, overrides=overrides)
+        bench_scaling(a.window, sizes, overrides=overrides, without=without)
     if "solvers" in a.sections:
         bench_solvers(a.element_size)
 
