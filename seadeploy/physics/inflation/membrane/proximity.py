@@ -107,7 +107,7 @@ def closest_segment_segment(X):
     return s, t
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _pair_weights(X, kind, w):
     """Closest-point weights of the pair at local positions X (4, 3) into w (4,)."""
     if kind == PT:
@@ -124,7 +124,7 @@ def _pair_weights(X, kind, w):
         w[3] = -t
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _local_distance(X, kind, w):
     _pair_weights(X, kind, w)
     r0 = w[0] * X[0, 0] + w[1] * X[1, 0] + w[2] * X[2, 0] + w[3] * X[3, 0]
@@ -133,7 +133,11 @@ def _local_distance(X, kind, w):
     return math.sqrt(r0 * r0 + r1 * r1 + r2 * r2), r0, r1, r2
 
 
-@njit(cache=True)
+# pair_geometry and the two below are inlined into the barrier's and CCD's loops: a call that
+# takes the scratch arrays cost ~45 ns more per pair than the same code inlined (122 against
+# 77 ns on the seed tube's pairs); the closest-point functions stay calls (no gain inlined,
+# and each inlined copy adds to numba's compile)
+@njit(cache=True, inline="always")
 def pair_geometry(x, nodes, kind, w, nrm, X):
     """Distance of one pair at positions ``x``; writes its weights ``w`` (4,) and the unit
     separation ``nrm`` (3,) (from the second primitive towards the first; zero if touching).

@@ -42,6 +42,7 @@ import numpy as np
 from numba import njit
 
 from seadeploy.effects import Effect
+from seadeploy.physics.inflation.membrane.assembly import lower_bound
 from seadeploy.physics.inflation.membrane.effects.base import EffectContext, MembraneEffect
 from seadeploy.physics.inflation.membrane.effects.contact import seabed_kernel
 from seadeploy.physics.inflation.membrane.proximity import (
@@ -91,7 +92,7 @@ def _boxes(x, elems, dx, pad, lo, hi):
             hi[e, i] = mx + pad
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _admissible(kind, a, b, tris, edges, node_layer, tri_layer, edge_layer, ref, ex2, nodes):
     """Whether primitive a (node or edge) and b (triangle or edge) may touch (fills nodes):
     0 never (a shared node, one layer), 1 yes, :data:`PATCH` only if guarded (closer than
@@ -155,7 +156,8 @@ def _select(raw, n_raw, kind, x, tris, edges, node_layer, tri_layer, edge_layer,
             if code != PATCH:
                 continue
         elif code == PATCH:
-            i = np.searchsorted(patch_keys, key)
+            # (np.searchsorted in this loop's body made the whole loop ~7x slower, taken or not)
+            i = lower_bound(patch_keys, 0, n_patch, key)
             if i >= n_patch or patch_keys[i] != key:
                 continue
         d = pair_geometry(x, nodes, kind, w, nrm, X) if reach >= 0.0 or patches_only else 0.0
