@@ -133,7 +133,7 @@ def _local_distance(X, kind, w):
     return math.sqrt(r0 * r0 + r1 * r1 + r2 * r2), r0, r1, r2
 
 
-# pair_geometry and the two below are inlined into the barrier's and CCD's loops: a call that
+# pair_geometry and the two above are inlined into the barrier's and CCD's loops: a call that
 # takes the scratch arrays cost ~45 ns more per pair than the same code inlined (122 against
 # 77 ns on the seed tube's pairs); the closest-point functions stay calls (no gain inlined,
 # and each inlined copy adds to numba's compile)
