@@ -272,8 +272,10 @@ def gather_free(gnode, free_of, out):
 
 @njit(cache=True)
 def lower_bound(a, lo, hi, v):
-    """First position in the sorted ``a[lo:hi + 1]`` whose value is not below ``v`` (``hi`` when
-    every value is below: callers look up values known to be present)."""
+    """First position p in ``lo..hi`` of the sorted ``a`` with ``a[p] >= v``, ``a[hi]`` taken to
+    be (it is never read): ``hi`` when every value before it is below ``v``. Callers that look
+    up a value known to be present pass the last position; ``hi = len(a)`` is a plain search
+    (``np.searchsorted``'s left side)."""
     while lo < hi:
         mid = (lo + hi) // 2
         if a[mid] < v:
