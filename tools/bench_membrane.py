@@ -217,7 +217,7 @@ def bench_solvers(element_size_m: float = 4.5e-3, t_from_s: float = 2.0, n_syste
 
     integrators.ImplicitIntegrator.step, integrators.ImplicitIntegrator._matrix = rec_step, rec_matrix
     try:
-        effects = frozenset({E.WRINKLING, E.GRAVITY, E.BUOYANCY, E.DRAG, E.ADDED_MASS, E.CONTACT})
+        effects = frozenset(E(name) for name in SEED_EFFECTS)
         InflationMembrane(InflationMembraneSpec(element_size_m=element_size_m)).simulate(
             TubeSpec(), InflationConditions(), InflowConstant(3e-6), effects=effects,
             t_end_s=t_from_s + 5.0)

@@ -494,12 +494,12 @@ class EffectBarrierContact(MembraneEffect):
         ``ccd_reach`` of its anchor; while no node is farther than half the difference from the
         anchor, the tracked pairs are among them and only their distances are needed."""
         reach = self.dhat + self.margin
-        if self.lagged and _max_path(self.x_anchor, x, np.zeros_like(x)) < 0.5 * (self.ccd_reach - reach):
+        if self.lagged and _max_path(self.x_anchor, x, self._zero) < 0.5 * (self.ccd_reach - reach):
             d = np.empty(len(self.ccd_nodes))
             node_moves(x, self.x_anchor, self._move)
             _distances(x, self.ccd_nodes, self.ccd_kinds, reach, self._move, self.ccd_d, d)
         else:
-            self._anchor(x, *self._pairs(x, np.zeros_like(x), self.ccd_reach, self.ccd_reach))
+            self._anchor(x, *self._pairs(x, self._zero, self.ccd_reach, self.ccd_reach))
             d = self.ccd_d  # exact, ascending
         # the pairs within reach in ascending distance (the order the barrier kernel sums them
         # in; a stable sort: from the anchor's ascending distances, ties keep the search's order)
@@ -530,7 +530,7 @@ class EffectBarrierContact(MembraneEffect):
                     near)
             keys = self.ccd_keys[near]
         else:
-            keys = self._pairs(x, np.zeros_like(x), self.dhat, self.dhat)[2]
+            keys = self._pairs(x, self._zero, self.dhat, self.dhat)[2]
         if not len(keys):
             return True
         ks = self._keys_sorted
@@ -554,7 +554,7 @@ class EffectBarrierContact(MembraneEffect):
             lb, n_lb = np.zeros(len(nodes)), 0
         else:
             if _max_path(self.x_anchor, x, dx) >= R:  # re-anchor the set at x
-                self._anchor(x, *self._pairs(x, np.zeros_like(x), self.ccd_reach, self.ccd_reach))
+                self._anchor(x, *self._pairs(x, self._zero, self.ccd_reach, self.ccd_reach))
             nodes, kinds = self.ccd_nodes, self.ccd_kinds
             x_ref, d_ref = self.x_anchor, self.ccd_d
             lb, n_lb = self.ccd_lb, self.ccd_n_lb
