@@ -199,7 +199,8 @@ def inflation_job(world, plan, release: dict):
     """``(key, spec, function, args)`` of the inflation run capsule ``plan`` will need after
     ``release`` (its cache key, its tier's spec, and a module-level function with picklable
     arguments whose ``function(spec, *args)`` returns ``(value, costs)``), or None when it will not
-    run one (a landing slope refusal). Lets a mission run its distinct landings in parallel."""
+    run one (a landing slope refusal, a circuit that fails at landing). Lets a mission run its
+    distinct landings in parallel."""
     cap = plan.capsule
     fall = _fall(world, cap, release)
     if float(world.bathymetry.slope_deg_at(fall.landing_xy_m)) > cap.max_landing_slope_deg:
@@ -211,8 +212,18 @@ def inflation_job(world, plan, release: dict):
     if anch.model == "placeholder":
         key, args = _placeholder_inputs(tier, cap, cond, eff)
         return key, tier.spec, placeholder_job, args
+    if _refused_at_landing(world, cap, cond):
+        return None
     key, args = _pump_inputs(world, tier, cap, cond, eff, anch)
     return key, tier.spec, pump_job, args
+
+
+def _refused_at_landing(world, cap, cond) -> bool:
+    """The pump circuit fails as the capsule lands (a caisson on rock, a pump that never starts):
+    nothing will be pumped, so no inflation is run."""
+    from seadeploy.physics.anchor.network import PumpNetwork
+
+    return PumpNetwork(cap, world.scene.ocean.seabed.soil, cond).state.failure is not None
 
 
 _TIERS: dict = {}
@@ -257,12 +268,19 @@ def pump_job(tier, cap, soil, cond, eff, anch, circuit_leaks, recorder=None, ent
              anchor_entity=""):
     """Seed section 4.3 for one landing: the pump network fills the tube (the tier's inflow until the
     working pressure), then runs on to install the caisson. Returns ((pump start s, inflation
-    result, anchor result), {model: wall s})."""
+    result, anchor result), {model: wall s}); the inflation result is None when the circuit fails
+    at landing (a caisson on rock, a pump that never starts): nothing is pumped, and the tube is
+    not simulated lying folded."""
     from seadeploy.physics.anchor.network import PumpNetwork, simulate_anchor
 
     tube = cap.tube
     net = PumpNetwork(cap, soil, cond, leakage_in_tier=not circuit_leaks)
     t_pump = net.start_time_s if math.isfinite(net.start_time_s) else 0.0
+    if net.state.failure is not None:
+        t0 = time.perf_counter()
+        ares = simulate_anchor(cap, soil, cond, network=net, dt_s=anch.dt_s, hold_s=anch.hold_s,
+                               recorder=recorder, entity=anchor_entity)
+        return (t_pump, None, ares), {"anchoring": time.perf_counter() - t0}
     t_fill = t_pump + 1.5 * sum(tube.chamber_volumes_m3()) / cap.pump.flow_m3ps + 5.0
     t0 = time.perf_counter()
     res = _tier(tier).simulate(tube, cond, _UntilWorking(net, tube.working_pressure_Pa), effects=eff,
@@ -354,18 +372,25 @@ def _anchor_and_inflate(world, tier, out, cap, cond, eff, t_l, anch, cache, reco
         _add_costs(world, costs)
         return value
 
-    t_pump, res, ares = cache.get(key, compute, fresh=record_inflation)
+    if _refused_at_landing(world, cap, cond):  # no inflation to share: the circuit alone
+        t_pump, res, ares = compute()
+    else:
+        t_pump, res, ares = cache.get(key, compute, fresh=record_inflation)
+    out.anchor = ares
+    t_fail = ares.failure_time_s if ares.failure_time_s is not None else ares.simulated_s
+    if res is None:  # the circuit failed at landing: the pump never fills the tube
+        out.fail(t_l + t_fail, f"{ares.failure}: {ares.failure_detail}".strip())
+        return None, None
     out.enter(CapsuleState.ANCHORING, t_l + t_pump, f"pump on; caisson into {soil.kind}")
     out.enter(CapsuleState.INFLATING, t_l + t_pump, "caisson outflow fills the tube")
     out.inflation = res
-    out.anchor = ares
     a, pmp = ares.anchor, ares.pump
     if a.get("install_time_s") is not None:
         out.note(t_l + a["install_time_s"], "anchored", f"penetration {a['penetration_m']:.3f} m")
     if pmp.get("valve_switch_time_s") is not None:
         out.note(t_l + pmp["valve_switch_time_s"], "valve_open", "sea intake opens")
     if ares.failure is not None:  # the circuit's reason comes first: it is why the tube got no water
-        out.fail(t_l + (ares.failure_time_s or ares.simulated_s), f"{ares.failure}: {ares.failure_detail}".strip())
+        out.fail(t_l + t_fail, f"{ares.failure}: {ares.failure_detail}".strip())
         return None, None
     if res.failure is not None or not res.deployed:
         out.fail(t_l + (res.simulated_s or 0.0), f"inflation: {res.failure or 'did not deploy'}")

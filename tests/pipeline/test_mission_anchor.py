@@ -26,13 +26,19 @@ def test_anchor_results_match_houlsby_byrne(udsn_dict):
 
 
 def test_rock_refusal_reported(udsn_dict):
-    """On rock every capsule fails with anchor_refusal (a simulated outcome, not bad input)."""
+    """On rock every capsule fails with anchor_refusal (a simulated outcome, not bad input), at
+    landing (the circuit refuses there: tests/anchor), and no inflation is run: nothing is pumped."""
     udsn_dict["ocean"]["seabed"] = {"soil": {"kind": "rock"}}
     res = run_mission(parse_scenario(udsn_dict)).results
     assert res["summary"]["deployed"] == 0
+    assert res["summary"]["inflation_runs"] == 0 and res["summary"]["inflation_shared"] == 0
     for c in res["capsules"]:
         assert c["state"] == "failed" and c["failure"].startswith("anchor_refusal")
-        assert c["anchor"]["installed"] is False
+        assert c["anchor"]["installed"] is False and c["pump"]["pumped_volume_m3"] == 0.0
+        assert c["inflation"] is None
+        landed = next(e["t_s"] for e in c["events"] if e["state"] == "landed")
+        assert [e["state"] for e in c["events"]][-2:] == ["landed", "failed"]
+        assert c["events"][-1]["t_s"] == landed
 
 
 def test_valve_outside_suction_window_refused(udsn_dict):
