@@ -1,5 +1,8 @@
 """Command line: ``seadeploy validate | run | schema | catalog`` (also ``python -m seadeploy``).
 
+``validate`` and ``run`` take ``--set PATH=VALUE`` (repeatable): a scenario field changed for this
+run only, checked against the schema like the file, and reported in the results' ``scenario.set``.
+
 Bad scenario input prints one line ``FILE: FIELD: what is wrong / allowed`` to
 stderr and exits with code 2, writing nothing.
 """
@@ -25,11 +28,19 @@ def _err(console: Console, text: str) -> None:
     console.print(f"[red]error:[/red] {escape(text)}", highlight=False, soft_wrap=True, emoji=False)
 
 
-def _cmd_validate(args, out, err) -> int:
+def _load(args):
+    """The scenario file with the command line's ``--set PATH=VALUE`` fields written over it:
+    ``(scene, {path: value})``."""
     from seadeploy.scenario.load import load_scenario
+    from seadeploy.sweep.paths import apply_sets
 
-    scene = load_scenario(args.file)
-    out.print(f"{args.file}: ok ({scene.scene} scene '{scene.name}')")
+    return apply_sets(load_scenario(args.file), args.set, file=args.file)
+
+
+def _cmd_validate(args, out, err) -> int:
+    scene, sets = _load(args)
+    given = f" with {', '.join(f'{k}={v!r}' for k, v in sets.items())}" if sets else ""
+    out.print(f"{args.file}: ok ({scene.scene} scene '{scene.name}'{given})")
     return 0
 
 
@@ -51,10 +62,9 @@ def _cmd_run(args, out, err) -> int:
 
     from seadeploy.io import write_json_atomic
     from seadeploy.runner import run_scene
-    from seadeploy.scenario.load import load_scenario
     from seadeploy.summary import print_summary
 
-    scene = load_scenario(args.file)
+    scene, sets = _load(args)
     results_path = _check_output(args.results, ".json", "--results")
     record_path = _check_output(args.record, ".rrd", "--record")
     recording = contextlib.nullcontext()
@@ -69,6 +79,8 @@ def _cmd_run(args, out, err) -> int:
             prog.update(task, completed=i, total=n)
 
         results = run_scene(scene, seed=args.seed, recorder=recorder, progress=progress)
+    if sets:  # the fields the command line changed: the results say which scenario they are of
+        results["scenario"]["set"] = sets
     if results_path is not None:
         write_json_atomic(results_path, results)
     print_summary(results, out)
@@ -110,17 +122,25 @@ def _cmd_catalog(args, out, err) -> int:
     return 0
 
 
+def _add_set(p) -> None:
+    p.add_argument("--set", action="append", default=[], metavar="PATH=VALUE",
+                   help="set a scenario field for this run (repeatable), the path as in error messages "
+                        "and sweeps, the value as YAML: e.g. --set fidelity.inflation.element_size_m=4.5e-3")
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="seadeploy", description="Plan and simulate underwater capsule deployments.")
     sub = ap.add_subparsers(dest="command", required=True)
     v = sub.add_parser("validate", help="check a scenario file")
     v.add_argument("file")
+    _add_set(v)
     v.set_defaults(func=_cmd_validate)
     r = sub.add_parser("run", help="run a scenario: summary, results JSON, optional .rrd recording")
     r.add_argument("file")
     r.add_argument("--record", metavar="PATH.rrd", help="write a rerun recording")
     r.add_argument("--results", metavar="PATH.json", default="results.json", help="results file (default results.json)")
     r.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
+    _add_set(r)
     r.set_defaults(func=_cmd_run)
     s = sub.add_parser("schema", help="print the JSON Schema of the scenario format")
     s.set_defaults(func=_cmd_schema)

@@ -29,6 +29,8 @@ def print_summary(results: dict, console: Console | None = None) -> None:
     c = console or Console()
     sc = results["scenario"]
     c.print(f"[bold]{sc['name']}[/bold] ({sc['scene']}, seed {sc['seed']})")
+    if sc.get("set"):
+        c.print("set: " + ", ".join(f"{k}={v!r}" for k, v in sc["set"].items()), highlight=False)
     if sc["scene"] == "inflation":
         inf = results["inflation"]
         t = Table("quantity", "value", title="inflation")

@@ -14,13 +14,18 @@ import copy
 import difflib
 import re
 
+import yaml
+
 from seadeploy.scenario.errors import ScenarioError
 
-__all__ = ["parse_path", "format_path", "full_mapping", "get_path", "set_path", "check_path"]
+__all__ = ["parse_path", "format_path", "full_mapping", "get_path", "set_path", "check_path",
+           "check_value_kind", "parse_set", "apply_sets"]
 
 _NAME = r"[A-Za-z_][A-Za-z0-9_]*"
 _FULL = re.compile(rf"{_NAME}(?:\.{_NAME}|\[\d+\])*")
 _STEP = re.compile(rf"({_NAME})|\[(\d+)\]")
+_NUMBER = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+")
+_VARIANT = ("model", "kind")  # the fields that choose a section's variant (pydantic discriminators)
 
 
 def parse_path(text: str) -> tuple[str | int, ...]:
@@ -85,12 +90,75 @@ def set_path(data: dict, steps, value) -> dict:
     """A deep copy of ``data`` with the field at ``steps`` set to ``value``.
 
     An integral float written over an int field becomes an int (so grids and
-    draws can address counts).
+    draws can address counts). A new ``model`` or ``kind`` (the field that
+    chooses a section's variant: ``fidelity.inflation.model=lumped``,
+    ``plan.kind=uicsa``) starts its section afresh, from the new variant's
+    defaults: the old variant's fields do not belong to it.
     """
     out = copy.deepcopy(data)
     parent = _walk(out, steps[:-1], format_path(steps))
     old = _walk(out, steps, format_path(steps))
     if isinstance(old, int) and not isinstance(old, bool) and isinstance(value, float) and value.is_integer():
         value = int(value)
+    if steps[-1] in _VARIANT and isinstance(parent, dict) and value != old:
+        parent.clear()
     parent[steps[-1]] = value
     return out
+
+
+def check_value_kind(data: dict, steps, value, flag: str) -> None:
+    """A number field takes only a number (the schema would read ``"8e-3"`` or ``true`` as one)."""
+    old = get_path(data, steps)
+    if isinstance(old, (int, float)) and not isinstance(old, bool) and not (
+            isinstance(value, (int, float)) and not isinstance(value, bool)):
+        path = format_path(steps)
+        raise ScenarioError(f"{flag} {path}: the field is a number, got {value!r}", field=path)
+
+
+def parse_set(text: str) -> tuple[str, object]:
+    """``"PATH=VALUE"`` -> ``(PATH, value)``, the value read as YAML: ``8e-3``, ``membrane``,
+    ``[gravity, drag]``, ``true``."""
+    path, sep, raw = text.partition("=")
+    if not sep or not path.strip() or not raw.strip():
+        raise ScenarioError(f"--set expects PATH=VALUE (e.g. fidelity.inflation.element_size_m=8e-3), "
+                            f"got '{text}'", field="--set")
+    try:
+        value = yaml.safe_load(raw)
+    except yaml.YAMLError:
+        raise ScenarioError(f"--set {path.strip()}: cannot read the value '{raw}' (YAML)",
+                            field=path.strip()) from None
+    if isinstance(value, str) and _NUMBER.fullmatch(value.strip()):
+        value = float(value)  # YAML 1.1 reads 8e-3 (no dot) as a string
+    return path.strip(), value
+
+
+def apply_sets(scene, sets, *, file: str | None = None):
+    """``scene`` with each ``PATH=VALUE`` of ``sets`` (in order) written into its full mapping, then
+    validated as a whole (so fields that depend on each other can be set together). Returns
+    ``(scene, {path: value})``; raises :class:`ScenarioError` naming the file and the field."""
+    if not sets:
+        return scene, {}
+    from seadeploy.scenario.load import parse_scenario
+
+    data = full_mapping(scene)
+    done: dict = {}
+    for text in sets:
+        try:
+            path, value = parse_set(text)
+            steps = check_path(data, path)
+            check_value_kind(data, steps, value, "--set")
+        except ScenarioError as e:
+            raise e.with_file(file) if file else e from None
+        data = set_path(data, steps, value)
+        done[format_path(steps)] = get_path(data, steps)
+        if steps[-1] in _VARIANT:  # a new variant's section: its defaults, for the sets after it
+            data = full_mapping(_parse(parse_scenario, data, file, done, check=False))
+    return _parse(parse_scenario, data, file, done), done
+
+
+def _parse(parse_scenario, data, file, done, check=True):
+    try:
+        return parse_scenario(data, file=file, check=check)
+    except ScenarioError as e:
+        sets_text = ", ".join(f"{k}={v!r}" for k, v in done.items())
+        raise ScenarioError(f"{e.message} (after --set {sets_text})", file=file, field=e.field) from None

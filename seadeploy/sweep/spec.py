@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from seadeploy.scenario.errors import ScenarioError
-from seadeploy.sweep.paths import check_path, full_mapping, get_path, set_path
+from seadeploy.sweep.paths import check_path, check_value_kind, full_mapping, set_path
 
 __all__ = ["DistNormal", "DistUniform", "DistChoice", "parse_distribution", "Vary", "Grid", "parse_vary",
            "parse_grid", "Requirement", "parse_requirement", "Quantity", "QUANTITIES", "parse_quantity",
@@ -386,10 +386,7 @@ def _preflight(spec: SweepSpec) -> None:
     from seadeploy.scenario.load import parse_scenario
 
     def check(path, steps, value, flag):
-        old = get_path(spec.base, steps)
-        if isinstance(old, (int, float)) and not isinstance(old, bool) and not (
-                isinstance(value, (int, float)) and not isinstance(value, bool)):
-            raise ScenarioError(f"{flag} {path}: the field is a number, got {value!r}", field=path)
+        check_value_kind(spec.base, steps, value, flag)
         try:
             parse_scenario(set_path(spec.base, steps, value), file=spec.scenario_file)
         except ScenarioError as e:

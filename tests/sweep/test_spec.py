@@ -99,6 +99,27 @@ def test_preflight_refuses_values_outside_the_schema(transect):
                    grid=["plan.spacing_m=80:90:2"])
 
 
+def test_a_grid_over_a_sections_variant():
+    """A grid over a section's `model` passes pre-flight: each sample's section starts from its
+    variant's defaults (the lumped tier's fields do not belong to the membrane tier's)."""
+    from pathlib import Path
+
+    from seadeploy.scenario.load import load_scenario, parse_scenario
+    from seadeploy.sweep.paths import full_mapping, set_path
+
+    tube = load_scenario(Path(__file__).resolve().parents[2] / "scenarios" / "seed_tube.yaml")
+    spec = build_spec(tube, scenario_file="t.yaml", samples=1, grid=["fidelity.inflation.model=lumped,membrane"])
+    assert spec.grids[0].values == ("lumped", "membrane")
+    steps = spec.grids[0].steps
+    base = full_mapping(tube)
+    for model in ("lumped", "membrane"):
+        scene = parse_scenario(set_path(base, steps, model))
+        assert scene.fidelity.inflation.model == model
+        assert full_mapping(scene)["fidelity"]["inflation"] == full_mapping(
+            parse_scenario({**base, "fidelity": {**base["fidelity"], "inflation": {"model": model}}})
+        )["fidelity"]["inflation"]
+
+
 def test_requirements_parse_and_evaluate():
     """QTY<=VALUE parses; NaN does not meet it; unknown quantities suggest the nearest."""
     r = parse_requirement("placement_error_max_m<=25", QUANTITIES)
