@@ -20,6 +20,7 @@ def test_run_writes_results_and_recording(tmp_path, capsys):
     out = capsys.readouterr().out
     assert code == 0 and "deployed 12/12" in out
     res = json.loads(res_p.read_text())
+    _check_shipped("udsn_transect", res, tmp_path)
     assert res["summary"]["deployed"] == 12
     # flat seabed: the recorded first capsule's run is shared with the other eleven
     assert res["summary"]["inflation_runs"] == 1 and res["summary"]["inflation_shared"] == 11
@@ -78,12 +79,23 @@ def test_python_dash_m_entry_point():
     assert r.returncode == 0 and "Bluefin-21" in r.stdout
 
 
-@pytest.mark.parametrize("name", sorted(p.stem for p in (ROOT / "scenarios").glob("*.yaml")))
+# shipped scenarios that another test here runs (with a recording) and checks as below: not run twice
+_RUN_WITH_RECORDING = ("udsn_transect", "uicsa_coprime")
+# bluefin21_deep's ten distinct membrane landings take ~3 min here; four take the same path (the file
+# itself still validates as shipped: the sets are applied to it)
+_SETS = {"bluefin21_deep": ["--set", "payload.count=4"]}
+
+
+@pytest.mark.parametrize("name", sorted(p.stem for p in (ROOT / "scenarios").glob("*.yaml")
+                                        if p.stem not in _RUN_WITH_RECORDING))
 def test_shipped_scenario_runs(name, tmp_path):
     """Every shipped scenario validates and runs; missions deploy every capsule."""
     p = tmp_path / "r.json"
-    assert main(["run", str(ROOT / "scenarios" / f"{name}.yaml"), "--results", str(p)]) == 0
-    res = json.loads(p.read_text())
+    assert main(["run", str(ROOT / "scenarios" / f"{name}.yaml"), "--results", str(p), *_SETS.get(name, [])]) == 0
+    _check_shipped(name, json.loads(p.read_text()), tmp_path)
+
+
+def _check_shipped(name, res, tmp_path):
     if name == "udsn_rock":
         assert res["summary"]["deployed"] == 0
         assert all(c["failure"].startswith("anchor_refusal") for c in res["capsules"])
@@ -136,6 +148,7 @@ def test_uicsa_recording_has_arrays_and_anchor_series(tmp_path):
     assert any(p.startswith("/plots/arrays/a0") for p in ents)
     pen = ents["/plots/capsules/c000/anchor/penetration_m"]
     res = json.loads((tmp_path / "r.json").read_text())
+    _check_shipped("uicsa_coprime", res, tmp_path)
     assert max(pen.scalar_values) == pytest.approx(res["capsules"][0]["anchor"]["penetration_m"], rel=1e-9)
 
 
