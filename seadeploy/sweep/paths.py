@@ -13,19 +13,21 @@ from __future__ import annotations
 import copy
 import difflib
 import re
+import types
+from typing import Annotated, Literal, Union, get_args, get_origin
 
 import yaml
+from pydantic import BaseModel
 
 from seadeploy.scenario.errors import ScenarioError
 
 __all__ = ["parse_path", "format_path", "full_mapping", "get_path", "set_path", "check_path",
-           "check_value_kind", "parse_set", "apply_sets"]
+           "check_value_kind", "parse_set", "apply_sets", "selects_variant"]
 
 _NAME = r"[A-Za-z_][A-Za-z0-9_]*"
 _FULL = re.compile(rf"{_NAME}(?:\.{_NAME}|\[\d+\])*")
 _STEP = re.compile(rf"({_NAME})|\[(\d+)\]")
 _NUMBER = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+")
-_VARIANT = ("model", "kind")  # the fields that choose a section's variant (pydantic discriminators)
 
 
 def parse_path(text: str) -> tuple[str | int, ...]:
@@ -90,8 +92,8 @@ def set_path(data: dict, steps, value) -> dict:
     """A deep copy of ``data`` with the field at ``steps`` set to ``value``.
 
     An integral float written over an int field becomes an int (so grids and
-    draws can address counts). A new ``model`` or ``kind`` (the field that
-    chooses a section's variant: ``fidelity.inflation.model=lumped``,
+    draws can address counts). A new value of the field that chooses a
+    section's variant (:func:`selects_variant`: ``fidelity.inflation.model=lumped``,
     ``plan.kind=uicsa``) starts its section afresh, from the new variant's
     defaults: the old variant's fields do not belong to it.
     """
@@ -100,10 +102,59 @@ def set_path(data: dict, steps, value) -> dict:
     old = _walk(out, steps, format_path(steps))
     if isinstance(old, int) and not isinstance(old, bool) and isinstance(value, float) and value.is_integer():
         value = int(value)
-    if steps[-1] in _VARIANT and isinstance(parent, dict) and value != old:
+    if value != old and selects_variant(data, steps):
         parent.clear()
     parent[steps[-1]] = value
     return out
+
+
+def _strip(tp):
+    """Annotated and Optional stripped off a field's type."""
+    while True:
+        if get_origin(tp) is Annotated:
+            tp = get_args(tp)[0]
+        elif get_origin(tp) in (Union, types.UnionType) and type(None) in get_args(tp):
+            args = tuple(a for a in get_args(tp) if a is not type(None))
+            tp = args[0] if len(args) == 1 else Union[args]  # noqa: UP007 (a runtime union of args)
+        else:
+            return tp
+
+
+def _models(tp) -> list:
+    tp = _strip(tp)
+    args = get_args(tp) if get_origin(tp) in (Union, types.UnionType) else (tp,)
+    return [a for a in args if isinstance(a, type) and issubclass(a, BaseModel)]
+
+
+def _member(tp, node):
+    """The model of a union that the full mapping ``node`` is: its fields, and its tags."""
+    for m in _models(tp):
+        if isinstance(node, dict) and set(node) == set(m.model_fields) and all(
+                node[k] in get_args(f.annotation) for k, f in m.model_fields.items()
+                if get_origin(f.annotation) is Literal):
+            return m
+    return None
+
+
+def selects_variant(data: dict, steps) -> bool:
+    """Whether the field at ``steps`` of the full mapping ``data`` chooses its section's variant:
+    the section is a union of models that all have that field (a pydantic discriminator: an
+    inflation tier's ``model``, a plan's or a current profile's ``kind``). A soil's ``kind`` is a
+    field of one model, not a choice between models."""
+    from seadeploy.scenario.schema import Scene
+
+    tp, node = Scene, data
+    for step in steps[:-1]:
+        if isinstance(step, int):
+            args = get_args(_strip(tp))
+            tp, node = (args[0] if args else None), node[step]
+            continue
+        m = _member(tp, node)
+        if m is None or step not in m.model_fields:
+            return False
+        tp, node = m.model_fields[step].annotation, node[step]
+    ms = _models(tp)
+    return len(ms) > 1 and all(steps[-1] in m.model_fields for m in ms)
 
 
 def check_value_kind(data: dict, steps, value, flag: str) -> None:
@@ -149,9 +200,10 @@ def apply_sets(scene, sets, *, file: str | None = None):
             check_value_kind(data, steps, value, "--set")
         except ScenarioError as e:
             raise e.with_file(file) if file else e from None
+        variant = selects_variant(data, steps)
         data = set_path(data, steps, value)
         done[format_path(steps)] = get_path(data, steps)
-        if steps[-1] in _VARIANT:  # a new variant's section: its defaults, for the sets after it
+        if variant:  # a new variant's section: its defaults, for the sets after it
             data = full_mapping(_parse(parse_scenario, data, file, done, check=False))
     return _parse(parse_scenario, data, file, done), done
 

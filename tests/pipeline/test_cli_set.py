@@ -63,8 +63,9 @@ def test_bad_set_names_the_file_and_field_and_writes_nothing(tmp_path, capsys, s
 
 
 def test_a_new_variant_starts_from_its_defaults(capsys):
-    """Setting a section's `model` or `kind` replaces the old variant's fields by the new one's
-    defaults, and later sets in that section apply to the new variant."""
+    """Setting the field that chooses a section's variant (a tier's `model`, a plan's `kind`)
+    replaces the old variant's fields by the new one's defaults, and later sets in that section
+    apply to the new variant."""
     scene = load_scenario(SEED_TUBE)
     new, done = apply_sets(scene, ["fidelity.inflation.model=membrane", "fidelity.inflation.element_size_m=8e-3"],
                            file=str(SEED_TUBE))
@@ -75,6 +76,22 @@ def test_a_new_variant_starts_from_its_defaults(capsys):
     # the same value again is no change: the section keeps its fields
     same, _ = apply_sets(scene, ["fidelity.inflation.model=lumped"])
     assert full_mapping(same) == full_mapping(scene)
+
+
+def test_a_plain_kind_is_only_a_value():
+    """Only a field that chooses between models resets its section: a soil's `kind` is one field
+    of one model, and its sibling fields stay as they were."""
+    from seadeploy.sweep.paths import parse_path, selects_variant, set_path
+
+    base = full_mapping(_TRANSECT)
+    for path in ("fidelity.inflation.model", "fidelity.descent.model", "plan.kind", "ocean.current.kind",
+                 "ocean.bathymetry.kind"):
+        assert selects_variant(base, parse_path(path)), path
+    for path in ("ocean.seabed.soil.kind", "payload.capsule.pump.kind", "payload.capsule.anchor.kind",
+                 "payload.capsule.sensors[0].kind"):
+        assert not selects_variant(base, parse_path(path)), path
+    out = set_path(base, parse_path("ocean.seabed.soil.kind"), "clay")
+    assert out["ocean"]["seabed"]["soil"] == {**base["ocean"]["seabed"]["soil"], "kind": "clay"}
 
 
 def _leaves(d, prefix=""):
