@@ -17,7 +17,7 @@ from pathlib import Path
 
 from rich.console import Console
 
-__all__ = ["main"]
+__all__ = ["main", "add_set_argument"]
 
 EXIT_BAD_INPUT = 2
 
@@ -122,7 +122,8 @@ def _cmd_catalog(args, out, err) -> int:
     return 0
 
 
-def _add_set(p) -> None:
+def add_set_argument(p) -> None:
+    """``--set PATH=VALUE`` (repeatable) on a sub-command that reads a scenario file."""
     p.add_argument("--set", action="append", default=[], metavar="PATH=VALUE",
                    help="set a scenario field for this run (repeatable), the path as in error messages "
                         "and sweeps, the value as YAML: e.g. --set fidelity.inflation.element_size_m=4.5e-3")
@@ -133,14 +134,14 @@ def build_parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="command", required=True)
     v = sub.add_parser("validate", help="check a scenario file")
     v.add_argument("file")
-    _add_set(v)
+    add_set_argument(v)
     v.set_defaults(func=_cmd_validate)
     r = sub.add_parser("run", help="run a scenario: summary, results JSON, optional .rrd recording")
     r.add_argument("file")
     r.add_argument("--record", metavar="PATH.rrd", help="write a rerun recording")
     r.add_argument("--results", metavar="PATH.json", default="results.json", help="results file (default results.json)")
     r.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
-    _add_set(r)
+    add_set_argument(r)
     r.set_defaults(func=_cmd_run)
     s = sub.add_parser("schema", help="print the JSON Schema of the scenario format")
     s.set_defaults(func=_cmd_schema)

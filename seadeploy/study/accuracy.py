@@ -82,10 +82,14 @@ class StudyResult:
     reference: str
     rungs: list[RungResult]
     orders: dict[str, dict[str, float | None]]
+    set: dict = field(default_factory=dict)  # scenario fields the command line set (--set)
 
     def to_dict(self) -> dict:
-        return {"scene": self.scene, "reference": self.reference, "orders": self.orders,
-                "rungs": [asdict(r) for r in self.rungs]}
+        out = {"scene": self.scene, "reference": self.reference, "orders": self.orders,
+               "rungs": [asdict(r) for r in self.rungs]}
+        if self.set:
+            out["set"] = self.set
+        return out
 
 
 def default_ladder(*, quick: bool = False, tiers=("lumped",)) -> list[Rung]:

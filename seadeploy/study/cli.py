@@ -1,4 +1,5 @@
-"""``seadeploy study accuracy FILE [--out DIR] [--repeats N] [--quick] [--recommend QTY=TOL ...]``."""
+"""``seadeploy study accuracy FILE [--out DIR] [--repeats N] [--quick] [--recommend QTY=TOL ...]
+[--set PATH=VALUE ...]``."""
 
 from __future__ import annotations
 
@@ -12,8 +13,9 @@ def _cmd_accuracy(args, out, err) -> int:
     from seadeploy.scenario.load import load_scenario
     from seadeploy.study.accuracy import QUANTITIES, default_ladder, recommend, run_study
     from seadeploy.study.report import study_table, write_study
+    from seadeploy.sweep.paths import apply_sets
 
-    scene = load_scenario(args.file)
+    scene, sets = apply_sets(load_scenario(args.file), args.set, file=args.file)
     if scene.scene not in ("inflation", "mission"):
         raise ScenarioError("the accuracy study runs inflation and mission scenes", file=args.file, field="scene")
     budget = {}
@@ -35,6 +37,7 @@ def _cmd_accuracy(args, out, err) -> int:
             prog.update(task, completed=i, description=label)
 
         study = run_study(scene, rungs=rungs, repeats=args.repeats, progress=progress)
+    study.set = sets
     out.print(study_table(study))
     for fam, orders in study.orders.items():
         out.print(f"observed order, {fam}: " + ", ".join(
@@ -61,4 +64,7 @@ def add_commands(sub) -> None:
                    help="tiers on the ladder, e.g. lumped,membrane (default lumped; the membrane rungs are slow)")
     a.add_argument("--recommend", action="append", metavar="QTY=TOL",
                    help="pick the cheapest rung meeting this error budget (repeatable)")
+    from seadeploy.cli import add_set_argument
+
+    add_set_argument(a)
     a.set_defaults(func=_cmd_accuracy)

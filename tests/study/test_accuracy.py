@@ -55,6 +55,27 @@ def test_study_cli_writes_table_csv_json_png(tmp_path, capsys):
     assert (tmp_path / "accuracy.csv").read_text().count("\n") == 5
 
 
+def test_study_cli_takes_set_fields(tmp_path, capsys):
+    """`--set` changes the studied scene: twice the flow fills the same chambers in half the time
+    on every rung (water: V = Q t), and accuracy.json names the field set. A bad set is one clear
+    error, and nothing is written."""
+    deploy = {}
+    for q in ("3e-6", "6e-6"):
+        out_dir = tmp_path / q
+        code = main(["study", "accuracy", str(ROOT / "scenarios" / "seed_tube.yaml"), "--tiers", "lumped",
+                     "--quick", "--repeats", "0", "--out", str(out_dir), "--set", f"inflow.flow_m3ps={q}"])
+        assert code == 0
+        data = json.loads((out_dir / "accuracy.json").read_text())
+        assert data["set"] == {"inflow.flow_m3ps": float(q)}
+        deploy[q] = [r["deploy_time_s"] for r in data["rungs"]]
+    assert all(b / a == pytest.approx(0.5, abs=2e-3) for a, b in zip(deploy["3e-6"], deploy["6e-6"]))
+    capsys.readouterr()
+    code = main(["study", "accuracy", str(ROOT / "scenarios" / "seed_tube.yaml"), "--out", str(tmp_path / "bad"),
+                 "--set", "inflow.flow_m3pss=1e-6"])
+    assert code == 2 and "did you mean 'flow_m3ps'" in " ".join(capsys.readouterr().err.split())
+    assert not (tmp_path / "bad").exists()
+
+
 def test_study_cli_rejects_unknown_quantity(capsys):
     """A bad --recommend quantity is one clear error, exit 2."""
     code = main(["study", "accuracy", str(ROOT / "scenarios" / "seed_tube.yaml"), "--tiers", "lumped",
