@@ -13,13 +13,11 @@ from __future__ import annotations
 import copy
 import difflib
 import re
-import types
-from typing import Annotated, Literal, Union, get_args, get_origin
+from typing import Literal, get_args, get_origin
 
 import yaml
-from pydantic import BaseModel
 
-from seadeploy.scenario.errors import ScenarioError
+from seadeploy.scenario.errors import ScenarioError, _is_model, _union_members, _unwrap
 
 __all__ = ["parse_path", "format_path", "full_mapping", "get_path", "set_path", "check_path",
            "check_value_kind", "parse_set", "apply_sets", "selects_variant"]
@@ -108,22 +106,10 @@ def set_path(data: dict, steps, value) -> dict:
     return out
 
 
-def _strip(tp):
-    """Annotated and Optional stripped off a field's type."""
-    while True:
-        if get_origin(tp) is Annotated:
-            tp = get_args(tp)[0]
-        elif get_origin(tp) in (Union, types.UnionType) and type(None) in get_args(tp):
-            args = tuple(a for a in get_args(tp) if a is not type(None))
-            tp = args[0] if len(args) == 1 else Union[args]  # noqa: UP007 (a runtime union of args)
-        else:
-            return tp
-
-
 def _models(tp) -> list:
-    tp = _strip(tp)
-    args = get_args(tp) if get_origin(tp) in (Union, types.UnionType) else (tp,)
-    return [a for a in args if isinstance(a, type) and issubclass(a, BaseModel)]
+    """The models a field's type allows (one, or a union's members)."""
+    tp = _unwrap(tp)
+    return [m for m in (_union_members(tp) or [tp]) if _is_model(m)]
 
 
 def _member(tp, node):
@@ -146,7 +132,7 @@ def selects_variant(data: dict, steps) -> bool:
     tp, node = Scene, data
     for step in steps[:-1]:
         if isinstance(step, int):
-            args = get_args(_strip(tp))
+            args = get_args(_unwrap(tp))
             tp, node = (args[0] if args else None), node[step]
             continue
         m = _member(tp, node)
