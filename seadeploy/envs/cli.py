@@ -2,7 +2,8 @@
 
 Prints mean +- 95 % CI of the placement error (m) and of the episode reward;
 ``--record PATH.rrd`` writes the first episode as a rerun recording,
-``--json PATH.json`` the summary.
+``--json PATH.json`` the summary; ``--set PATH=VALUE`` (repeatable) changes a scenario field
+for the evaluation, as on ``seadeploy run``.
 """
 
 from __future__ import annotations
@@ -12,6 +13,8 @@ __all__ = ["add_commands"]
 
 def add_commands(subparsers) -> None:
     """Add the ``policy`` command group to the ``seadeploy`` CLI."""
+    from seadeploy.cli import add_set_argument
+
     pol = subparsers.add_parser("policy", help="evaluate drop-timing policies in the gymnasium env")
     psub = pol.add_subparsers(dest="policy_command", required=True)
     e = psub.add_parser("eval", help="run a policy over N seeded episodes: mean +- 95% CI")
@@ -39,20 +42,26 @@ def add_commands(subparsers) -> None:
     e.add_argument("--descent", choices=("terminal", "dynamic"), default=None, help="descent tier override")
     e.add_argument("--record", metavar="PATH.rrd", help="record the first episode")
     e.add_argument("--json", metavar="PATH.json", help="write the summary as JSON")
+    add_set_argument(e)
     e.set_defaults(func=_cmd_eval)
 
 
 def _cmd_eval(args, out, err) -> int:
-    from seadeploy.cli import _check_output
+    from seadeploy.cli import _check_output, _load
     from seadeploy.envs.baselines import make_policy
     from seadeploy.envs.drop_timing import DropTimingEnv
     from seadeploy.envs.evaluate import evaluate
     from seadeploy.scenario.errors import ScenarioError
+    from seadeploy.scenario.schema import MissionScene
 
     if args.episodes < 1:
         raise ScenarioError("--episodes must be >= 1")
     record_path = _check_output(args.record, ".rrd", "--record")
     json_path = _check_output(args.json, ".json", "--json")
+    scene, sets = _load(args)
+    if not isinstance(scene, MissionScene):
+        raise ScenarioError(f"{args.file}: scene: policy eval needs a mission scene, got the "
+                            f"{scene.scene} scene '{scene.name}'")
     try:
         policy = make_policy(args.policy)
     except (ValueError, ImportError, AttributeError) as e:
@@ -73,7 +82,7 @@ def _cmd_eval(args, out, err) -> int:
             first = e.errors()[0]
             where = ".".join(str(x) for x in first["loc"])
             raise ScenarioError(f"--uicsa: {where + ': ' if where else ''}{first['msg']}") from None
-    env = DropTimingEnv(args.file, action_type=args.action, decision_interval_s=args.decision_interval,
+    env = DropTimingEnv(scene, action_type=args.action, decision_interval_s=args.decision_interval,
                         current_uncertainty_mps=args.current_uncertainty, current_error=args.current_error,
                         landing_feedback=args.feedback, navigation_drift_fraction=args.nav_drift,
                         descent=args.descent, uicsa=uicsa, coarray_penalty=args.coarray_penalty)
@@ -91,9 +100,13 @@ def _cmd_eval(args, out, err) -> int:
             recorder.abort()
         raise
     s = ev.summary()
+    if sets:
+        s["set"] = sets
     e, r = s["placement_error_m"], s["reward"]
     out.print(f"policy {s['policy']} on {env.params.scene.name} ({args.action}, {s['episodes']} episodes, "
               f"seeds {args.seed}..{args.seed + args.episodes - 1})")
+    if sets:
+        out.print("set: " + ", ".join(f"{k}={v!r}" for k, v in sets.items()), highlight=False)
     out.print(f"placement error: {e['mean']:.3f} ± {e['ci95']:.3f} m (95% CI)")
     out.print(f"episode reward:  {r['mean']:.4f} ± {r['ci95']:.4f} (95% CI)")
     out.print(f"capsules released: {s['capsules_released']}, left per episode: {s['capsules_left_mean']:.2f}")

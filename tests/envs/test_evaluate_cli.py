@@ -107,3 +107,40 @@ def test_cli_policy_eval_uicsa(capsys):
     assert rc == 0 and "capsules released: 4" in out and "co-array contiguous lags: 7.00 of 7" in out
     assert main(["policy", "eval", str(SCENARIO), "--episodes", "1", "--uicsa", '{"M": 4, "N": 6}']) == 2
     assert "not co-prime" in capsys.readouterr().err
+
+
+def test_cli_policy_eval_set(tmp_path, capsys, udsn_dict):
+    """``--set PATH=VALUE`` evaluates the changed scene: the same episodes as the env built from the
+    edited scenario, every capsule of the new count accounted for, the fields recorded."""
+    js = tmp_path / "ev.json"
+    rc = main(["policy", "eval", str(SCENARIO), "--policy", "oracle", "--episodes", "2",
+               "--set", "payload.count=5", "--set", "platform.speed_mps=2.0", "--json", str(js)])
+    out = capsys.readouterr().out
+    assert rc == 0 and "set: payload.count=5, platform.speed_mps=2.0" in out
+    s = json.loads(js.read_text())
+    assert s["set"] == {"payload.count": 5, "platform.speed_mps": 2.0}
+    assert s["capsules_released"] + 2 * s["capsules_left_mean"] == 2 * 5
+    udsn_dict["payload"]["count"] = 5
+    udsn_dict["platform"]["speed_mps"] = 2.0
+    ref = evaluate(DropTimingEnv(udsn_dict), make_policy("oracle"), 2).summary()
+    assert s["placement_error_m"]["mean"] == pytest.approx(ref["placement_error_m"]["mean"], rel=1e-12)
+    assert s["reward"]["mean"] == pytest.approx(ref["reward"]["mean"], rel=1e-12)
+
+
+def test_cli_policy_eval_set_refused(tmp_path, capsys):
+    """A bad ``--set`` or a scene that is not a mission: one line naming the file and the field,
+    exit code 2, nothing written."""
+    js = tmp_path / "ev.json"
+    assert main(["policy", "eval", str(SCENARIO), "--episodes", "1", "--set", "payload.cont=5",
+                 "--json", str(js)]) == 2
+    err = capsys.readouterr().err
+    assert str(SCENARIO) in err and "payload.cont" in err and "did you mean 'count'" in err
+    assert len(err.strip().splitlines()) == 1
+    assert main(["policy", "eval", str(SCENARIO), "--episodes", "1", "--set", "payload.count=-1",
+                 "--json", str(js)]) == 2
+    assert "payload.count" in capsys.readouterr().err
+    tube = SCENARIO.parent / "seed_tube.yaml"
+    assert main(["policy", "eval", str(tube), "--episodes", "1", "--json", str(js)]) == 2
+    err = capsys.readouterr().err
+    assert str(tube) in err and "mission scene" in err
+    assert not js.exists()
