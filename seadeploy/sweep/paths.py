@@ -13,7 +13,7 @@ from __future__ import annotations
 import copy
 import difflib
 import re
-from typing import Literal, get_args, get_origin
+from typing import Annotated, Literal, get_args, get_origin
 
 import yaml
 
@@ -122,25 +122,43 @@ def _member(tp, node):
     return None
 
 
+def _discriminator(tp, field=None) -> str | None:
+    """The pydantic discriminator of a union of models: on the field's ``FieldInfo`` (where
+    pydantic puts an ``Annotated`` alias's ``Field(discriminator=...)``), or inside the type."""
+    d = getattr(field, "discriminator", None)
+    while d is None and tp is not None:
+        if get_origin(tp) is Annotated:
+            d = next((a.discriminator for a in get_args(tp)[1:] if getattr(a, "discriminator", None)),
+                     None)
+            tp = get_args(tp)[0]
+        elif len(_union_members(tp)) == 1:  # Optional[...]
+            tp = _union_members(tp)[0]
+        else:
+            break
+    return d if isinstance(d, str) else None
+
+
 def selects_variant(data: dict, steps) -> bool:
     """Whether the field at ``steps`` of the full mapping ``data`` chooses its section's variant:
-    the section is a union of models that all have that field (a pydantic discriminator: an
-    inflation tier's ``model``, a plan's or a current profile's ``kind``). A soil's ``kind`` is a
-    field of one model, not a choice between models."""
+    the section is a union of models and the field is its pydantic discriminator (an inflation
+    tier's ``model``, a plan's or a current profile's ``kind``). A soil's ``kind`` is a field of
+    one model, and a current's ``direction_deg`` or ``uncertainty_model`` a field that every
+    profile has but none is told apart by: values, not choices between models."""
     from seadeploy.scenario.schema import Scene
 
-    tp, node = Scene, data
+    tp, node, disc = Scene, data, _discriminator(Scene)
     for step in steps[:-1]:
         if isinstance(step, int):
             args = get_args(_unwrap(tp))
             tp, node = (args[0] if args else None), node[step]
+            disc = _discriminator(tp)
             continue
         m = _member(tp, node)
         if m is None or step not in m.model_fields:
             return False
-        tp, node = m.model_fields[step].annotation, node[step]
-    ms = _models(tp)
-    return len(ms) > 1 and all(steps[-1] in m.model_fields for m in ms)
+        f = m.model_fields[step]
+        tp, node, disc = f.annotation, node[step], _discriminator(f.annotation, f)
+    return disc is not None and steps[-1] == disc and len(_models(tp)) > 1
 
 
 def check_value_kind(data: dict, steps, value, flag: str) -> None:

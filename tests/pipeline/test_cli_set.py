@@ -94,6 +94,36 @@ def test_a_plain_kind_is_only_a_value():
     assert out["ocean"]["seabed"]["soil"] == {**base["ocean"]["seabed"]["soil"], "kind": "clay"}
 
 
+@pytest.mark.parametrize("file", sorted((ROOT / "scenarios").glob("*.yaml")), ids=lambda f: f.stem)
+def test_a_set_changes_only_its_field(file):
+    """Over every leaf of every shipped scenario: a new value changes that field alone, unless the
+    field is a union's discriminator (``scene``, a tier's ``model``, a profile's ``kind``), which
+    starts its section afresh. A field that every member of a union has but that tells none apart
+    (a current's ``direction_deg``, its ``uncertainty_model``) is only a value."""
+    import copy
+
+    from seadeploy.sweep.paths import get_path, parse_path, selects_variant, set_path
+
+    base = full_mapping(load_scenario(file))
+    tags = 0
+    for path in _leaves(base):
+        steps = parse_path(path)
+        old = get_path(base, steps)
+        new = (not old if isinstance(old, bool) else 1.5 * old + 1 if isinstance(old, (int, float))
+               else f"{old}x" if isinstance(old, str) else 1.0)
+        if selects_variant(base, steps):
+            tags += 1
+            assert steps[-1] in ("scene", "model", "kind"), path
+            continue
+        want = copy.deepcopy(base)
+        parent = want
+        for step in steps[:-1]:
+            parent = parent[step]
+        parent[steps[-1]] = new
+        assert set_path(base, steps, new) == want, path
+    assert tags >= 1  # the top level's ``scene`` at least
+
+
 def _leaves(d, prefix=""):
     if isinstance(d, dict):
         for k, v in d.items():

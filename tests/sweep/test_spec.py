@@ -151,3 +151,17 @@ def test_sensing_quantities_read_results():
     assert QUANTITIES["network_coverage_area_m2"].extract(r) == 3.2e4
     assert np.isnan(QUANTITIES["doa_rmse_deg"].extract({"network": {}}))
     assert QUANTITIES["deployed_fraction"].extract({"summary": {"capsules": 4, "deployed": 3}}) == 0.75
+
+
+def test_vary_a_field_every_profile_has(transect):
+    """A current's ``direction_deg`` is a field of every current profile but not what tells them
+    apart: a sweep over it keeps the profile and its other fields (it used to reset the current
+    and fail the pre-flight)."""
+    spec = build_spec(transect, scenario_file="t.yaml", samples=3, seed=1,
+                      vary=["ocean.current.direction_deg=uniform(0,90)"])
+    base = transect.ocean.current.model_dump(mode="json")
+    for i in range(3):
+        s = spec.sample(i)
+        cur = spec.scene_for(s).ocean.current.model_dump(mode="json")
+        assert 0.0 <= cur["direction_deg"] <= 90.0
+        assert cur == {**base, "direction_deg": s.values["ocean.current.direction_deg"]}
