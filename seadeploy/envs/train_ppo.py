@@ -109,7 +109,8 @@ def main(argv=None) -> int:
     def make():
         env = DropTimingEnv(scene, **opts)
         env = gym.wrappers.TimeLimit(env, max_episode_steps=1000)
-        return gym.wrappers.RescaleAction(env, -1.0, 1.0)
+        # float32 bounds, as the env's action space (Python floats make gymnasium warn of a cast)
+        return gym.wrappers.RescaleAction(env, np.float32(-1.0), np.float32(1.0))
 
     vec = VecNormalize(DummyVecEnv([make for _ in range(args.envs)]), norm_obs=True, norm_reward=False)
     vec.seed(args.seed)
