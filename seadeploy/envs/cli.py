@@ -60,8 +60,8 @@ def _cmd_eval(args, out, err) -> int:
     json_path = _check_output(args.json, ".json", "--json")
     scene, sets = _load(args)
     if not isinstance(scene, MissionScene):
-        raise ScenarioError(f"{args.file}: scene: policy eval needs a mission scene, got the "
-                            f"{scene.scene} scene '{scene.name}'")
+        raise ScenarioError(f"policy eval needs a mission scene, got the {scene.scene} scene "
+                            f"'{scene.name}'", file=args.file, field="scene")
     try:
         policy = make_policy(args.policy)
     except (ValueError, ImportError, AttributeError) as e:
