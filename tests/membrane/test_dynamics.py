@@ -2,9 +2,12 @@
 effect gating, step control, hard cases (issue 3 "Done when")."""
 
 import math
+import os
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from seadeploy.effects import Effect as E
 from seadeploy.ocean.seawater import Seawater
@@ -205,7 +208,58 @@ def test_hard_cases_stay_stable(case):
     law_v = r.fluid_mass_kg / rho * (1.0 if spec.fluid_law == "incompressible"
                                      else math.exp(-r.final_pressure_Pa / K))
     # held ties: chamber volumes add up to the groups' volumes; pumped chamber + sealed ones
-    assert r.final_volume_m3 == pytest.approx(law_v, rel=1e-9)
+    assert r.final_volume_m3 == pytest.approx(law_v, rel=1e-9, abs=0.0)  # (approx's default abs 1e-12 m^3 is 3e-5 here)
+
+
+_FREE = (E.WRINKLING, E.DRAG, E.ADDED_MASS, E.CONTACT, E.GRAVITY, E.BUOYANCY)
+
+
+@settings(max_examples=int(os.environ.get("SEADEPLOY_FUZZ_EXAMPLES", "12")), deadline=None,
+          derandomize=True)
+@given(fold=st.booleans(), effects=st.sets(st.sampled_from(_FREE)),
+       law=st.sampled_from([None, "linear", "incompressible", "ideal_gas_isothermal", "ideal_gas_adiabatic"]),
+       bulk_Pa=st.one_of(st.none(), st.floats(1e6, 3e9)),
+       integrator=st.sampled_from(["bdf2", "backward_euler"]), dt_s=st.floats(3e-4, 5e-2),
+       contact_model=st.sampled_from(["barrier", "penalty"]),
+       depth_m=st.sampled_from([0.0, 10.0, 1000.0, 4500.0, 6000.0]),
+       thickness_m=st.floats(5e-6, 2e-4), E_Pa=st.floats(1e8, 1e10), inflow_m3ps=st.floats(1e-7, 1e-4),
+       lens_m=st.sampled_from([1e-6, 2e-4, 1e-3]))
+def test_random_scenes_stay_stable_or_stop_with_a_diagnostic(fold, effects, law, bulk_Pa, integrator, dt_s,
+                                                             contact_model, depth_m, thickness_m, E_Pa,
+                                                             inflow_m3ps, lens_m):
+    """Any film, fluid, depth, flow, step and set of effects in wide ranges: the run ends with a
+    finite state, the fluid mass conserved to 1e-9 and (liquids) each chamber's volume the fluid
+    law's volume of its mass to within Newton's pressure tolerance; or it stops with a burst
+    diagnostic whose stress exceeds the film's burst stress. Never an exception or a NaN."""
+    import re
+
+    if E.BUOYANCY in effects:
+        effects = effects | {E.GRAVITY}
+    gas = law is not None and "gas" in law
+    spec = InflationMembraneSpec(element_size_m=ES, integrator=integrator, dt_s=dt_s, fluid_law=law,
+                                 contact_model=contact_model,
+                                 **({"fluid_bulk_modulus_Pa": bulk_Pa} if bulk_Pa and law in (None, "linear")
+                                    else {}))
+    cond = _conditions(depth_m) if depth_m else InflationConditions(on_seabed=False)
+    film = FilmSpec(thickness_m=thickness_m, youngs_modulus_Pa=E_Pa)
+    r = _run(_mesh(segments=(0.02, 0.02), fold=fold, lens_m=lens_m), effects=frozenset(effects), cond=cond,
+             spec=spec, film=film, inflow=inflow_m3ps, fluid="air" if gas else "water", t_end_s=0.3)
+    assert r.mass_balance_rel_error < 1e-9
+    for v in (r.final_pressure_Pa, r.final_volume_m3, r.fluid_mass_kg):
+        assert v is None or math.isfinite(v)
+    if r.failure is not None:
+        m = re.match(r"burst at t = \S+ s: film stress \(90th percentile of elements\) ([0-9.]+) MPa", r.failure)
+        assert m, r.failure
+        assert float(m.group(1)) * 1e6 > film.burst_stress_Pa
+        return
+    assert np.all(np.isfinite(r.diagnostics["final_x_m"]))
+    if not gas:
+        K = spec.fluid_bulk_modulus_Pa or cond.water_bulk_modulus_Pa
+        incompressible = law == "incompressible"
+        law_v = r.fluid_mass_kg / cond.water_density_kgpm3 * (
+            1.0 if incompressible else math.exp(-r.final_pressure_Pa / K))
+        tol = 1e-9 if incompressible else max(1e-9, 2.0 * spec.newton_pressure_tol_Pa / K)
+        assert r.final_volume_m3 == pytest.approx(law_v, rel=tol, abs=0.0)  # approx's abs 1e-12 m^3 is 3e-5 here
 
 
 def test_newton_converges_far_below_its_default_tolerance_on_the_folded_slack_film():
