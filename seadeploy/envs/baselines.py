@@ -148,10 +148,14 @@ class _PolicyCallable:
 
 
 def make_policy(spec: str):
-    """A baseline by name, or ``module:attr``: a class/factory returning a policy (``reset``/``act``),
-    or a plain ``obs -> action`` callable."""
+    """A baseline by name, a saved PPO policy (``PATH.zip``), or ``module:attr``: a class/factory
+    returning a policy (``reset``/``act``), or a plain ``obs -> action`` callable."""
     if spec in BASELINES:
         return BASELINES[spec]()
+    if spec.endswith(".zip"):  # a PPO policy saved by ``python -m seadeploy.envs.train_ppo --save``
+        from seadeploy.envs.train_ppo import PolicySB3
+
+        return PolicySB3.load(spec)
     if ":" not in spec:
         raise ValueError(f"unknown policy '{spec}': use one of {', '.join(BASELINES)} or module:callable")
     import importlib

@@ -1,4 +1,4 @@
-"""``seadeploy policy eval SCENARIO --policy naive|compensated|insitu|oracle|module:callable --episodes N``.
+"""``seadeploy policy eval SCENARIO --policy naive|compensated|insitu|oracle|PATH.zip|module:callable --episodes N``.
 
 Prints mean +- 95 % CI of the placement error (m) and of the episode reward;
 ``--record PATH.rrd`` writes the first episode as a rerun recording,
@@ -20,7 +20,8 @@ def add_commands(subparsers) -> None:
     e = psub.add_parser("eval", help="run a policy over N seeded episodes: mean +- 95% CI")
     e.add_argument("file", metavar="SCENARIO")
     e.add_argument("--policy", default="compensated",
-                   help="naive | compensated | insitu | oracle | module:callable (default compensated)")
+                   help="naive | compensated | insitu | oracle | PATH.zip (a PPO policy saved by "
+                        "seadeploy.envs.train_ppo --save) | module:callable (default compensated)")
     e.add_argument("--episodes", type=int, default=20, help="number of episodes (default 20)")
     e.add_argument("--seed", type=int, default=0, help="seed of the first episode (default 0)")
     e.add_argument("--action", choices=("discrete", "continuous"), default="discrete",
@@ -66,6 +67,9 @@ def _cmd_eval(args, out, err) -> int:
         policy = make_policy(args.policy)
     except (ValueError, ImportError, AttributeError) as e:
         raise ScenarioError(f"--policy: {e}") from None
+    if getattr(policy, "action_type", args.action) != args.action:
+        raise ScenarioError(f"--policy {args.policy}: the policy acts on the {policy.action_type} env "
+                            f"(--action {policy.action_type})")
     uicsa = None
     if args.uicsa is not None:
         import json

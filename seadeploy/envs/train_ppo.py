@@ -24,17 +24,25 @@ what a learned policy can exploit to correct the forecast; the default
 ``landed`` reveals it only after the fall (~10 minutes, ~10 capsules later).
 
 Prints one line per policy: placement error and episode reward, mean ± 95 % CI.
+``--save PATH.zip`` keeps the trained policy: the SB3 model, and beside it ``PATH.norm.json``
+(the observation's normalisation and the action's ``tau`` range, without which the model's
+actions mean nothing). ``seadeploy policy eval SCENARIO --policy PATH.zip --action continuous``
+evaluates it again (:meth:`PolicySB3.load`).
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import sys
 import time
+from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 
-__all__ = ["PolicySB3", "example_scene", "main"]
+__all__ = ["PolicySB3", "example_scene", "main", "norm_path", "save_policy"]
 
 
 def example_scene(scenario, direction_deg: float):
@@ -50,25 +58,82 @@ def example_scene(scenario, direction_deg: float):
 
 class PolicySB3:
     """A trained SB3 model as a drop-timing policy (``reset``/``act``): normalises the observation
-    with the training statistics and maps the ``[-1, 1]`` action back to ``tau`` seconds."""
+    with the training statistics and maps the ``[-1, 1]`` action back to ``tau`` seconds (over the
+    training env's ``tau`` range when given, else the env's own), within the env's range."""
 
     name = "ppo"
+    action_type = "continuous"
 
-    def __init__(self, model, obs_rms, *, clip_obs: float = 10.0, epsilon: float = 1e-8):
+    def __init__(self, model, obs_rms, *, clip_obs: float = 10.0, epsilon: float = 1e-8,
+                 tau_max_s: float | None = None):
         self.model = model
         self.mean = np.asarray(obs_rms.mean, dtype=np.float64)
         self.std = np.sqrt(np.asarray(obs_rms.var, dtype=np.float64) + epsilon)
         self.clip_obs = clip_obs
+        self.trained_tau_max = tau_max_s
         self.tau_max = None
+        self.tau_env = None
+
+    @classmethod
+    def load(cls, path) -> PolicySB3:
+        """The policy ``--save`` wrote: ``PATH.zip`` and its ``PATH.norm.json``."""
+        try:
+            from stable_baselines3 import PPO
+        except ImportError:
+            raise ImportError("a saved PPO policy needs the 'rl' extra: pip install -e .[rl]") from None
+        from seadeploy.envs.core import OBS_NAMES
+
+        p, n = Path(path), norm_path(path)
+        if not p.is_file():
+            raise ValueError(f"{path}: no such model file")
+        if not n.is_file():
+            raise ValueError(f"{path}: its normalisation {n.name} is missing (train_ppo --save writes both)")
+        d = json.loads(n.read_text())
+        if d.get("obs_names") != list(OBS_NAMES):
+            raise ValueError(f"{path}: trained on another observation ({n.name}: obs_names)")
+        model = PPO.load(str(p), device="cpu")
+        return cls(model, SimpleNamespace(mean=d["obs_mean"], var=d["obs_var"]), clip_obs=d["clip_obs"],
+                   epsilon=d["epsilon"], tau_max_s=d["tau_max_s"])
 
     def reset(self, env) -> None:
-        self.tau_max = env.unwrapped.params.tau_max_s
+        p = env.unwrapped.params
+        if p.action_type != "continuous":
+            raise ValueError("a PPO policy acts on the continuous env (action_type='continuous')")
+        self.tau_env = p.tau_max_s
+        self.tau_max = self.trained_tau_max or p.tau_max_s
 
     def act(self, obs):
         x = np.clip((np.asarray(obs, np.float64) - self.mean) / self.std, -self.clip_obs, self.clip_obs)
         a, _ = self.model.predict(x.astype(np.float32), deterministic=True)
         u = float(np.clip(np.asarray(a).reshape(-1)[0], -1.0, 1.0))
-        return np.array([0.5 * (u + 1.0) * self.tau_max], dtype=np.float32)
+        return np.array([min(0.5 * (u + 1.0) * self.tau_max, self.tau_env)], dtype=np.float32)
+
+
+def norm_path(model_path) -> Path:
+    """``run/ppo.zip`` -> ``run/ppo.norm.json``: where a saved model's normalisation lies."""
+    p = Path(model_path)
+    return p.with_name((p.name[:-4] if p.name.endswith(".zip") else p.name) + ".norm.json")
+
+
+def save_policy(model, vec, path, *, tau_max_s: float, meta: dict) -> None:
+    """The model at ``path`` (``.zip``) and its normalisation beside it, both whole or neither."""
+    from seadeploy.envs.core import OBS_NAMES
+    from seadeploy.io import write_json_atomic
+
+    p = Path(path)
+    if p.suffix != ".zip":
+        raise ValueError(f"--save {path}: expected a .zip path")
+    tmp = p.with_name(f".{p.name}.part.zip")
+    try:
+        model.save(str(tmp))
+        write_json_atomic(norm_path(p), {
+            "obs_names": list(OBS_NAMES), "obs_mean": np.asarray(vec.obs_rms.mean).tolist(),
+            "obs_var": np.asarray(vec.obs_rms.var).tolist(), "clip_obs": float(vec.clip_obs),
+            "epsilon": float(vec.epsilon), "tau_max_s": float(tau_max_s), **meta})
+        os.replace(tmp, p)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
 
 
 def main(argv=None) -> int:
@@ -84,8 +149,13 @@ def main(argv=None) -> int:
     ap.add_argument("--current-error", choices=("uniform", "sheared"), default="sheared")
     ap.add_argument("--feedback", choices=("landed", "release"), default="landed")
     ap.add_argument("--tau-max", type=float, default=150.0, help="largest tau (s)")
-    ap.add_argument("--save", metavar="PATH.zip", default=None, help="save the trained model")
+    ap.add_argument("--save", metavar="PATH.zip", default=None,
+                    help="save the trained policy (PATH.zip and PATH.norm.json; evaluate with "
+                         "seadeploy policy eval SCENARIO --policy PATH.zip --action continuous)")
     args = ap.parse_args(argv)
+    if args.save and not args.save.endswith(".zip"):
+        print(f"--save {args.save}: expected a .zip path", file=sys.stderr)
+        return 2
 
     try:
         from stable_baselines3 import PPO
@@ -121,7 +191,10 @@ def main(argv=None) -> int:
     model.learn(total_timesteps=args.timesteps)
     train_s = time.perf_counter() - t0
     if args.save:
-        model.save(args.save)
+        save_policy(model, vec, args.save, tau_max_s=args.tau_max, meta={
+            "scenario": scene.name, "current_direction_deg": args.current_direction,
+            "current_uncertainty_mps": args.current_uncertainty, "current_error": args.current_error,
+            "landing_feedback": args.feedback, "timesteps": args.timesteps, "seed": args.seed})
     ppo = PolicySB3(model, vec.obs_rms, clip_obs=vec.clip_obs, epsilon=vec.epsilon)
 
     env = DropTimingEnv(scene, **opts)
