@@ -88,12 +88,15 @@ class PolicySB3:
             raise ValueError(f"{path}: no such model file")
         if not n.is_file():
             raise ValueError(f"{path}: its normalisation {n.name} is missing (train_ppo --save writes both)")
-        d = json.loads(n.read_text())
-        if d.get("obs_names") != list(OBS_NAMES):
-            raise ValueError(f"{path}: trained on another observation ({n.name}: obs_names)")
-        model = PPO.load(str(p), device="cpu")
-        return cls(model, SimpleNamespace(mean=d["obs_mean"], var=d["obs_var"]), clip_obs=d["clip_obs"],
-                   epsilon=d["epsilon"], tau_max_s=d["tau_max_s"])
+        try:
+            d = json.loads(n.read_text())
+            if d.get("obs_names") != list(OBS_NAMES):
+                raise ValueError(f"{path}: trained on another observation ({n.name}: obs_names)")
+            rms = SimpleNamespace(mean=d["obs_mean"], var=d["obs_var"])
+            kw = dict(clip_obs=float(d["clip_obs"]), epsilon=float(d["epsilon"]), tau_max_s=float(d["tau_max_s"]))
+        except (json.JSONDecodeError, KeyError, TypeError, AttributeError) as e:
+            raise ValueError(f"{path}: {n.name} is not a saved normalisation ({type(e).__name__}: {e})") from None
+        return cls(PPO.load(str(p), device="cpu"), rms, **kw)
 
     def reset(self, env) -> None:
         p = env.unwrapped.params

@@ -46,6 +46,14 @@ def test_saved_ppo_policy_evaluates_again(tmp_path, capsys):
     capsys.readouterr()
     assert cli(["policy", "eval", str(SCENARIO), "--policy", str(model), "--episodes", "1"]) == 2
     assert "--action continuous" in capsys.readouterr().err
+    norm_path(model).write_text("{}")
+    assert cli(["policy", "eval", str(SCENARIO), "--policy", str(model), "--action", "continuous",
+                "--episodes", "1"]) == 2
+    assert "trained on another observation" in capsys.readouterr().err
+    norm_path(model).write_text("not json")
+    assert cli(["policy", "eval", str(SCENARIO), "--policy", str(model), "--action", "continuous",
+                "--episodes", "1"]) == 2
+    assert "is not a saved normalisation" in capsys.readouterr().err
     norm_path(model).unlink()
     assert cli(["policy", "eval", str(SCENARIO), "--policy", str(model), "--action", "continuous",
                 "--episodes", "1"]) == 2
