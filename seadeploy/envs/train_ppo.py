@@ -96,7 +96,11 @@ class PolicySB3:
             kw = dict(clip_obs=float(d["clip_obs"]), epsilon=float(d["epsilon"]), tau_max_s=float(d["tau_max_s"]))
         except (json.JSONDecodeError, KeyError, TypeError, AttributeError) as e:
             raise ValueError(f"{path}: {n.name} is not a saved normalisation ({type(e).__name__}: {e})") from None
-        return cls(PPO.load(str(p), device="cpu"), rms, **kw)
+        try:
+            model = PPO.load(str(p), device="cpu")
+        except Exception as e:  # SB3 raises what its zip and torch readers raise
+            raise ValueError(f"{path}: not a saved SB3 model ({type(e).__name__}: {e})") from None
+        return cls(model, rms, **kw)
 
     def reset(self, env) -> None:
         p = env.unwrapped.params

@@ -46,6 +46,12 @@ def test_saved_ppo_policy_evaluates_again(tmp_path, capsys):
     capsys.readouterr()
     assert cli(["policy", "eval", str(SCENARIO), "--policy", str(model), "--episodes", "1"]) == 2
     assert "--action continuous" in capsys.readouterr().err
+    good = model.read_bytes()
+    model.write_bytes(b"not a zip")
+    assert cli(["policy", "eval", str(SCENARIO), "--policy", str(model), "--action", "continuous",
+                "--episodes", "1"]) == 2
+    assert "not a saved SB3 model" in capsys.readouterr().err
+    model.write_bytes(good)
     norm_path(model).write_text("{}")
     assert cli(["policy", "eval", str(SCENARIO), "--policy", str(model), "--action", "continuous",
                 "--episodes", "1"]) == 2
