@@ -9,13 +9,12 @@ __all__ = ["add_commands"]
 def _cmd_accuracy(args, out, err) -> int:
     from rich.progress import Progress
 
+    from seadeploy.cli import _load
     from seadeploy.scenario.errors import ScenarioError
-    from seadeploy.scenario.load import load_scenario
     from seadeploy.study.accuracy import QUANTITIES, default_ladder, recommend, run_study
     from seadeploy.study.report import study_table, write_study
-    from seadeploy.sweep.paths import apply_sets
 
-    scene, sets = apply_sets(load_scenario(args.file), args.set, file=args.file)
+    scene, sets = _load(args)
     if scene.scene not in ("inflation", "mission"):
         raise ScenarioError("the accuracy study runs inflation and mission scenes", file=args.file, field="scene")
     budget = {}

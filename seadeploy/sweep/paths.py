@@ -13,7 +13,7 @@ from __future__ import annotations
 import copy
 import difflib
 import re
-from typing import Annotated, Literal, get_args, get_origin
+from typing import Annotated, get_args, get_origin
 
 import yaml
 
@@ -112,14 +112,16 @@ def _models(tp) -> list:
     return [m for m in (_union_members(tp) or [tp]) if _is_model(m)]
 
 
-def _member(tp, node):
-    """The model of a union that the full mapping ``node`` is: its fields, and its tags."""
-    for m in _models(tp):
-        if isinstance(node, dict) and set(node) == set(m.model_fields) and all(
-                node[k] in get_args(f.annotation) for k, f in m.model_fields.items()
-                if get_origin(f.annotation) is Literal):
-            return m
-    return None
+def _member(tp, node, disc):
+    """The model that the mapping ``node`` of a field typed ``tp`` is: the field's one model, or
+    the union member whose discriminator ``disc`` takes ``node``'s value."""
+    ms = _models(tp)
+    if len(ms) == 1:
+        return ms[0]
+    if disc is None or not isinstance(node, dict):
+        return None
+    return next((m for m in ms if disc in m.model_fields
+                 and node.get(disc) in get_args(m.model_fields[disc].annotation)), None)
 
 
 def _discriminator(tp, field=None) -> str | None:
@@ -153,7 +155,7 @@ def selects_variant(data: dict, steps) -> bool:
             tp, node = (args[0] if args else None), node[step]
             disc = _discriminator(tp)
             continue
-        m = _member(tp, node)
+        m = _member(tp, node, disc)
         if m is None or step not in m.model_fields:
             return False
         f = m.model_fields[step]
