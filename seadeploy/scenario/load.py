@@ -10,7 +10,34 @@ from pydantic import ValidationError
 from seadeploy.scenario.errors import ScenarioError, from_validation_error
 from seadeploy.scenario.schema import SCENARIO, Scene
 
-__all__ = ["load_scenario", "parse_scenario", "ScenarioError"]
+__all__ = ["load_scenario", "parse_scenario", "read_yaml_value", "ScenarioError"]
+
+
+def read_yaml_value(text: str):
+    """One value written as YAML (a command line's ``--set PATH=VALUE``); raises ``yaml.YAMLError``."""
+    return yaml.safe_load(text)
+
+
+def _not_unicode(data, path: str = "") -> str | None:
+    """The path of the first key or string that is not Unicode text (a lone surrogate, as a YAML
+    ``"\\ud800"`` escape gives), or None. pydantic cannot even report such a value."""
+    if isinstance(data, str):
+        try:
+            data.encode("utf-8")
+        except UnicodeEncodeError:
+            return path or "(top level)"
+    elif isinstance(data, dict):
+        for k, v in data.items():
+            where = f"{path}.{k}" if path else str(k)
+            found = _not_unicode(k, where) or _not_unicode(v, where)
+            if found:
+                return found
+    elif isinstance(data, list):
+        for i, v in enumerate(data):
+            found = _not_unicode(v, f"{path}[{i}]")
+            if found:
+                return found
+    return None
 
 
 def parse_scenario(data, *, file: str | None = None, check: bool = True):
@@ -19,6 +46,10 @@ def parse_scenario(data, *, file: str | None = None, check: bool = True):
         raise ScenarioError(f"a scenario is a mapping of keys, got {type(data).__name__}", file=file)
     if "scene" not in data:
         raise ScenarioError("required field is missing; allowed: mission, inflation", file=file, field="scene")
+    bad = _not_unicode(data)
+    if bad:
+        raise ScenarioError("not Unicode text (a lone surrogate such as \\ud800); write the character "
+                            "itself", file=file, field=bad)
     try:
         scene = SCENARIO.validate_python(data)
     except ValidationError as err:

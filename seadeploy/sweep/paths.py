@@ -179,8 +179,10 @@ def parse_set(text: str) -> tuple[str, object]:
     if not sep or not path.strip() or not raw.strip():
         raise ScenarioError(f"--set expects PATH=VALUE (e.g. fidelity.inflation.element_size_m=8e-3), "
                             f"got '{text}'", field="--set")
+    from seadeploy.scenario.load import read_yaml_value
+
     try:
-        value = yaml.safe_load(raw)
+        value = read_yaml_value(raw)
     except yaml.YAMLError:
         raise ScenarioError(f"--set {path.strip()}: cannot read the value '{raw}' (YAML)",
                             field=path.strip()) from None

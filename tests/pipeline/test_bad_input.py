@@ -40,6 +40,15 @@ def test_not_a_mapping(tmp_path, capsys):
     assert "mapping" in _run_bad(tmp_path, capsys, "- 1\n- 2\n")
 
 
+def test_lone_surrogate(tmp_path, capsys, udsn_dict):
+    """A YAML escape that is no character (``"\\ud800"``), in the file or through ``--set``: one line
+    naming the field (pydantic itself cannot encode it to report it)."""
+    text = _dump(udsn_dict).replace("name: bluefin_12d", 'name: "\\ud800"', 1)
+    assert "platform.name: not Unicode text" in _run_bad(tmp_path, capsys, text)
+    msg = _run_bad(tmp_path, capsys, _dump(udsn_dict), "--set", 'platform.name="\\ud800\\udc00"')
+    assert "platform.name: not Unicode text" in msg
+
+
 def test_unknown_key(tmp_path, capsys, udsn_dict):
     """Unknown key: named with a suggestion and the allowed keys."""
     udsn_dict["platform"]["sped_mps"] = 1.0
