@@ -4,7 +4,10 @@
 run only, checked against the schema like the file, and reported in the results' ``scenario.set``.
 
 Bad scenario input prints one line ``FILE: FIELD: what is wrong / allowed`` to
-stderr and exits with code 2, writing nothing.
+stderr and exits with code 2, writing nothing. Ctrl-C (SIGINT), SIGTERM (``kill``, ``timeout``, a
+batch system's job limit) and SIGHUP (a closed terminal; not under ``nohup``) stop a command
+within a second, with exit code 128 + the signal's number: its worker processes are terminated,
+and no partial result or recording is left behind.
 """
 
 from __future__ import annotations
@@ -12,7 +15,9 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
+import signal
 import sys
+import threading
 from pathlib import Path
 
 from rich.console import Console
@@ -20,6 +25,41 @@ from rich.console import Console
 __all__ = ["main", "add_set_argument"]
 
 EXIT_BAD_INPUT = 2
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM or SIGHUP, raised as an interrupt so that every clean-up an interrupt runs runs
+    for it too."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+_STOP_SIGNALS = tuple(getattr(signal, n) for n in ("SIGTERM", "SIGHUP") if hasattr(signal, n))
+
+
+@contextlib.contextmanager
+def _stop_signals_interrupt():
+    """SIGTERM and SIGHUP raise :class:`Terminated` in the main thread while this is active
+    (Python's default is to die at once, leaving temporary files and orphaned worker processes).
+    A signal the caller set to be ignored (``nohup``) stays ignored."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum, frame):
+        raise Terminated(signum)
+
+    previous = {}
+    for sig in _STOP_SIGNALS:
+        if signal.getsignal(sig) is signal.SIG_DFL:
+            previous[sig] = signal.signal(sig, handler)
+    try:
+        yield
+    finally:
+        for sig, h in previous.items():
+            signal.signal(sig, h)
 
 
 def _err(console: Console, text: str) -> None:
@@ -176,13 +216,17 @@ def main(argv=None) -> int:
     err = Console(stderr=True)
     args = build_parser().parse_args(argv)
     try:
-        return args.func(args, out, err)
+        with _stop_signals_interrupt():
+            return args.func(args, out, err)
     except ScenarioError as e:
         _err(err, str(e))
         return EXIT_BAD_INPUT
+    except Terminated as e:
+        _err(err, f"terminated ({signal.Signals(e.signum).name})")
+        return 128 + e.signum
     except KeyboardInterrupt:
         _err(err, "interrupted")
-        return 130
+        return 128 + signal.SIGINT
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -54,11 +54,11 @@ def prefetch_inflations(world, plans, releases, cache: InflationCache, recorded:
     jobs = {k: v for k, v in jobs.items() if k not in skip}
     if len(jobs) < 2:
         return None
-    from seadeploy.sweep.execute import WORKER_ENV, _environ, limit_worker_threads
+    from seadeploy.sweep.execute import WORKER_ENV, _environ, pool_worker_init
 
     with _environ(WORKER_ENV):  # inherited by the spawned workers before they import anything
         pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=mp.get_context("spawn"),
-                                   initializer=limit_worker_threads)
+                                   initializer=pool_worker_init)
         for key, (fn, spec, args) in jobs.items():
             cache.put_pending(key, pool.submit(fn, spec, *args), lambda costs: _add_costs(world, costs))
     return pool

@@ -16,6 +16,7 @@ from seadeploy.mission.plan import plan_drops
 from seadeploy.mission.prefetch import prefetch_inflations
 from seadeploy.mission.world import World, build_world
 from seadeploy.platforms.kinematics import Trajectory, fly_auv, fly_glider
+from seadeploy.sweep.execute import close_pool
 
 __all__ = ["MissionResult", "run_mission", "fly"]
 
@@ -65,9 +66,12 @@ def run_mission(scene, *, seed: int | None = None, recorder=None, progress=None,
                                         record_inflation=i in recorded, heading_rng=world.rng_capsules))
             if progress is not None:
                 progress(i + 1, len(plans))
-    finally:
+    except BaseException:  # Ctrl-C or an error: the workers' runs are not waited for
         if pool is not None:
-            pool.shutdown(cancel_futures=True)
+            close_pool(pool, abandon=True)
+        raise
+    if pool is not None:
+        close_pool(pool, abandon=False)
     events = sorted((e for o in outcomes for e in o.events), key=lambda e: (e.t_s, e.capsule))
     from seadeploy.mission.results import mission_results
     from seadeploy.mission.sensing import analyse_deployment

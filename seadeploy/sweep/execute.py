@@ -36,7 +36,7 @@ from collections.abc import Iterator
 from seadeploy.scenario.errors import ScenarioError
 
 __all__ = ["SCHEDULERS", "WORKER_ENV", "default_scheduler", "check_scheduler", "probe_scheduler", "run_sample", "run_chunk",
-           "limit_worker_threads", "iter_results", "cpu_count", "start_local_cluster"]
+           "limit_worker_threads", "iter_results", "cpu_count", "start_local_cluster", "close_pool", "pool_worker_init"]
 
 SCHEDULERS = ("inprocess", "local", "processes")
 
@@ -138,6 +138,25 @@ def limit_worker_threads() -> None:
         pass
 
 
+def pool_worker_init() -> None:
+    """Initializer of this package's process-pool workers: :func:`limit_worker_threads`, and a
+    watchdog thread that ends the worker once its parent is gone. A worker of a parent killed
+    outright (SIGKILL, a crash) would otherwise finish its task and then block for ever writing
+    the result to a pipe that nobody reads. (Not for Dask workers: a worker started by hand is
+    meant to outlive the shell that started it; Dask's nanny looks after its own.)"""
+    limit_worker_threads()
+    parent = os.getppid()
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(1)
+
+    import threading
+
+    threading.Thread(target=watch, name="seadeploy-parent-watch", daemon=True).start()
+
+
 def _error_text(exc: BaseException) -> str:
     text = f"{type(exc).__name__}: {exc}".replace("\n", " ")
     return text if len(text) <= 500 else text[:497] + "..."
@@ -212,6 +231,30 @@ def _lost(on_lost, chunk, exc):
     on_lost(list(chunk), exc)
 
 
+def close_pool(pool, *, abandon: bool) -> None:
+    """Shut a ``ProcessPoolExecutor`` down. Normally (``abandon`` false) its queued work is
+    cancelled and its workers are joined. When ``abandon`` (an interrupt or an error left its
+    work unwanted) the workers are terminated instead: a pool shut down with ``wait`` lets each
+    worker finish its running task and the one already queued behind it (a membrane run or a
+    sweep chunk: minutes), so Ctrl-C would take that long to act."""
+    if not abandon:
+        pool.shutdown(wait=True, cancel_futures=True)
+        return
+    # (Python 3.14's ``terminate_workers`` does the same, without the joins.) The pool's manager
+    # thread joins the workers too: it is joined last, so that no worker is reported alive
+    # after the thread reaped it but before it recorded the exit code.
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    manager = getattr(pool, "_executor_manager_thread", None)
+    pool.shutdown(wait=False, cancel_futures=True)
+    for p in procs:
+        if p.is_alive():
+            p.terminate()
+    for p in procs:
+        p.join(timeout=10.0)
+    if manager is not None:
+        manager.join(timeout=10.0)
+
+
 def _iter_pool(spec, indices, workers, chunk, task, on_lost):
     import multiprocessing as mp
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -219,7 +262,7 @@ def _iter_pool(spec, indices, workers, chunk, task, on_lost):
     size = chunk or auto_chunk(len(indices), workers)
     with _environ(WORKER_ENV):  # inherited by the spawned workers before they import anything
         pool = ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
-                                   initializer=limit_worker_threads)
+                                   initializer=pool_worker_init)
         pending = {pool.submit(task, spec, c): c for c in _chunks(indices, size)}
     try:
         while pending:
@@ -232,10 +275,10 @@ def _iter_pool(spec, indices, workers, chunk, task, on_lost):
                     _lost(on_lost, c, exc)
                     continue
                 yield rows
-    finally:
-        for f in pending:
-            f.cancel()
-        pool.shutdown(wait=True, cancel_futures=True)
+    except BaseException:  # an interrupt, an error, or the consumer closing this generator early
+        close_pool(pool, abandon=True)
+        raise
+    close_pool(pool, abandon=False)
 
 
 def start_local_cluster(n_workers: int, **kwargs):
