@@ -88,6 +88,11 @@ def print_summary(results: dict, console: Console | None = None) -> None:
         n = results["network"]
         c.print(f"network: {n.get('node_count')} nodes, coverage {n.get('coverage_area_m2', 0) / 1e6:.3f} km^2, "
                 f"connected={n.get('connected')}, components={n.get('components')}, min degree {n.get('min_degree')}")
+    lost = results.get("cost", {}).get("inflation_reruns_after_lost_worker")
+    if lost:
+        c.print(f"[yellow]warning[/yellow]: {lost} inflation run(s) lost with their worker process "
+                f"({results['cost'].get('lost_worker_error')}) were run again in the main process "
+                "(the same results; a worker killed for memory: fewer workers, SEADEPLOY_WORKERS=1)")
     cost = results.get("cost", {}).get("models", {})
     if cost:
         c.print("cost: " + ", ".join(

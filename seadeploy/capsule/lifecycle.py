@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import time
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from enum import StrEnum
 
@@ -113,6 +114,8 @@ class InflationCache:
         self._pending: dict = {}
         self.runs = 0
         self.lookups = 0
+        self.rerun_here = 0  # pending runs whose worker process died, run again in this process
+        self.lost_worker_error: str | None = None
 
     def put_pending(self, key, future, on_done) -> None:
         """A run of ``key`` going on elsewhere (a worker process): ``future.result()`` is
@@ -126,10 +129,18 @@ class InflationCache:
         self.lookups += 1
         if not fresh and key not in self._store and key in self._pending:
             future, on_done = self._pending.pop(key)
-            value, costs = future.result()
-            on_done(costs)
-            self.runs += 1
-            self._store[key] = value
+            try:
+                value, costs = future.result()
+            except BrokenProcessPool as e:
+                # The worker died (killed: out of memory, a signal), not the run: the run is a
+                # deterministic function of its inputs, so it is done here instead, with the same
+                # result. (An exception of the run itself is raised above, as it would be here.)
+                self.rerun_here += 1
+                self.lost_worker_error = self.lost_worker_error or f"{type(e).__name__}: {e}"
+            else:
+                on_done(costs)
+                self.runs += 1
+                self._store[key] = value
         if fresh or key not in self._store:
             self.runs += 1
             self._store[key] = compute()

@@ -83,6 +83,8 @@ def run_mission(scene, *, seed: int | None = None, recorder=None, progress=None,
     results["timing"]["wall_s"] = time.perf_counter() - wall0
     results["cost"] = model_costs(world, outcomes, results["timing"]["wall_s"])
     results["cost"]["inflation_workers"] = pool._max_workers if pool is not None else 1
+    results["cost"]["inflation_reruns_after_lost_worker"] = cache.rerun_here
+    results["cost"]["lost_worker_error"] = cache.lost_worker_error
     if recorder is not None:
         from seadeploy.mission.recording import record_mission
 
