@@ -27,10 +27,12 @@ a ``plots`` tab), and a text-log view under it if any text was logged.
 
 Writing
 -------
-Data streams to a hidden temp file beside the target (``.NAME.rrd.XXXX.part``)
-and is renamed onto the target by :meth:`RecorderRerun.close`, so the ``.rrd``
-exists whole or not at all. :meth:`RecorderRerun.abort` (or leaving a ``with``
-block by an exception, or dropping an unclosed recorder) removes the temp file.
+Data streams to a hidden temp file beside the target (``.NAME.rrd.HOST.PID.XXXX.part``,
+:func:`seadeploy.io.temp_file_beside`) and is renamed onto the target by
+:meth:`RecorderRerun.close`, so the ``.rrd`` exists whole or not at all.
+:meth:`RecorderRerun.abort` (or leaving a ``with`` block by an exception, or dropping an
+unclosed recorder) removes the temp file; one left by a killed process goes at the next
+recording to the same target.
 
 Replay
 ------
@@ -43,7 +45,6 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 import uuid
 import weakref
 from dataclasses import dataclass, field
@@ -55,7 +56,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 from rerun.chunk import RrdReader
 
-from seadeploy.io import default_file_mode
+from seadeploy.io import default_file_mode, temp_file_beside
 from seadeploy.record.base import PLOTS, WORLD, check_path
 
 __all__ = ["RecorderRerun", "RrdEntity", "RrdInfo", "read_rrd", "read_rrd_info",
@@ -107,7 +108,7 @@ class RecorderRerun:
         stream = rr.RecordingStream(APPLICATION_ID, recording_id=uuid.uuid4())
         if not stream.is_enabled():
             raise RuntimeError("rerun logging is disabled (RERUN=off?); cannot write a recording")
-        fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{self.path.name}.", suffix=".part")
+        fd, tmp = temp_file_beside(self.path)
         os.close(fd)
         self._stream = stream
         self._tmp = tmp

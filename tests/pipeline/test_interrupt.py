@@ -172,3 +172,45 @@ def test_stop_signals_raise_an_interrupt_and_an_ignored_one_stays_ignored():
         assert signal.getsignal(signal.SIGHUP) is signal.SIG_IGN
     finally:
         signal.signal(signal.SIGHUP, previous)
+
+
+_KILLED_WRITER = """
+import os, signal, sys
+from seadeploy.io import temp_file_beside
+for target in sys.argv[1:]:
+    fd, name = temp_file_beside(target)
+    os.write(fd, b"half a file")
+print(os.getpid(), flush=True)
+os.kill(os.getpid(), signal.SIGKILL)
+"""
+
+
+def test_a_killed_process_s_temp_files_go_at_the_next_write_to_their_target(tmp_path):
+    """SIGKILL leaves a writer no chance to remove its temp file; the next write to the same
+    target (results JSON, recording) removes it. A live process's, another host's and another
+    target's temp files stay."""
+    import socket
+
+    from seadeploy.io import write_json_atomic
+    from seadeploy.record.rerun_recorder import RecorderRerun, read_rrd_info
+
+    res, rrd = tmp_path / "r.json", tmp_path / "m.rrd"
+    p = subprocess.run([sys.executable, "-c", _KILLED_WRITER, str(res), str(rrd)], capture_output=True,
+                       text=True, timeout=120)
+    assert p.returncode == -signal.SIGKILL
+    dead = int(p.stdout)
+    host = socket.gethostname()
+    left = sorted(q.name for q in tmp_path.iterdir())
+    assert [n.split(".")[:3] for n in left] == [["", "m", "rrd"], ["", "r", "json"]]
+    assert all(f".{host}.{dead}." in n for n in left)
+    keep = [tmp_path / f".r.json.{host}.{os.getpid()}.abcdefgh.part",  # a live process
+            tmp_path / f".r.json.other-node.{dead}.abcdefgh.part",  # another host (shared file system)
+            tmp_path / f".x.json.{host}.{dead}.abcdefgh.part"]  # another target
+    for q in keep:
+        q.write_text("")
+    write_json_atomic(res, {"a": 1})
+    assert sorted(q.name for q in tmp_path.iterdir()) == sorted([left[0], "r.json"] + [q.name for q in keep])
+    with RecorderRerun(rrd) as rec:
+        rec.scalar("plots/x", 1.0)
+    assert read_rrd_info(rrd) is not None
+    assert sorted(q.name for q in tmp_path.iterdir()) == sorted(["m.rrd", "r.json"] + [q.name for q in keep])
