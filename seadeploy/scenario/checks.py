@@ -4,6 +4,8 @@ refused here is exactly what could not be run."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from seadeploy.effects import Effect
@@ -93,11 +95,37 @@ def _check_pump(capsule, soil, where: str) -> None:
             f"({s_crit:.0f} Pa)", field=f"{where}.pump.intake_valve.cracking_pressure_Pa")
 
 
+def _check_mesh_size(tube, spec, where: str) -> None:
+    """A membrane tier's mesh of ``tube`` must stay within its ``max_elements``."""
+    if getattr(spec, "model", None) != "membrane":
+        return
+    from seadeploy.physics.inflation.membrane.mesh import bladder_element_count
+
+    def count(h):
+        return bladder_element_count(tube.flat_width_m, tube.segments_m(), h)
+
+    n = count(spec.element_size_m)
+    if n <= spec.max_elements:
+        return
+    lo, hi = spec.element_size_m, spec.element_size_m * math.sqrt(n / spec.max_elements) * 2.0
+    for _ in range(60):  # the smallest element size within the limit (the count falls with it)
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if count(mid) <= spec.max_elements else (mid, hi)
+    scale = 10.0 ** (math.floor(math.log10(hi)) - 2)
+    allowed = math.ceil(hi / scale) * scale  # rounded up to 3 digits: still within the limit
+    raise ScenarioError(
+        f"{spec.element_size_m:g} m makes {n} elements on this tube ({tube.length_m:g} m x "
+        f"{tube.flat_width_m:g} m flat), more than max_elements = {spec.max_elements}; allowed here: "
+        f"element_size_m >= {allowed:.3g} m ({count(allowed)} elements), or raise {where}.max_elements "
+        f"(one simulated second at 102k elements took ~11 h)", field=f"{where}.element_size_m")
+
+
 def check_scene(scene) -> None:
     if scene.scene == "mission":
         _check_mission(scene)
     elif scene.scene == "inflation":
         check_tier_effects(scene, {"inflation": scene.fidelity.inflation.model})
+        _check_mesh_size(scene.tube, scene.fidelity.inflation, "fidelity.inflation")
     elif scene.scene == "verification" and "membrane" not in tier_supports()["inflation"]:
         raise ScenarioError("verification scenes need the membrane tier, not available in this build",
                             field="scene")
@@ -120,6 +148,10 @@ def _check_mission(scene) -> None:
         if bad:
             raise ScenarioError(f"capsule index {bad[0]} does not exist: the payload carries {scene.payload.count}",
                                 field=f"fidelity.inflation_overrides[{i}].capsules")
+    tube = scene.payload.capsule.tube
+    _check_mesh_size(tube, fid.inflation, "fidelity.inflation")
+    for i, o in enumerate(fid.inflation_overrides):
+        _check_mesh_size(tube, o.inflation, f"fidelity.inflation_overrides[{i}].inflation")
     if scene.fidelity.anchoring.model == "pump_network":
         _check_pump(scene.payload.capsule, scene.ocean.seabed.soil, "payload.capsule")
     world = build_world(scene)

@@ -104,6 +104,34 @@ def test_payload_over_platform_limit(tmp_path, capsys, udsn_dict):
     assert "payload.count" in msg and "45 kg" in msg and "43 kg" in msg
 
 
+def test_a_mesh_beyond_max_elements_is_refused_before_it_runs(tmp_path, capsys, udsn_dict):
+    """0.1 mm elements (a typo for 1 mm) would mesh the transect's tube into 2.2 M triangles: the
+    run took 9 GB in its first minute, with no output. Refused at once, naming the field, the
+    count (4 L W / h^2 cells' triangles, counted as the mesher lays them) and the size allowed."""
+    from seadeploy.physics.inflation.membrane.mesh import bladder_element_count, mesh_bladder
+
+    udsn_dict["fidelity"]["inflation"] = {"model": "membrane", "element_size_m": 1.0e-4}
+    msg = _run_bad(tmp_path, capsys, _dump(udsn_dict))
+    assert "fidelity.inflation.element_size_m" in msg and "2181200 elements" in msg
+    assert "max_elements = 200000" in msg and "element_size_m >= 0.000331 m" in msg
+    # the count is the mesher's, and the size allowed is the smallest within the limit
+    scene = parse_scenario({**udsn_dict, "fidelity": {"inflation": {"model": "membrane"}}})
+    tube = scene.payload.capsule.tube
+    for h in (4.5e-3, 8e-3, 2.3e-3):
+        assert bladder_element_count(tube.flat_width_m, tube.segments_m(), h) == \
+            len(mesh_bladder(tube.flat_width_m, tube.segments_m(), h).triangles)
+    assert bladder_element_count(tube.flat_width_m, tube.segments_m(), 3.31e-4) <= 200_000
+    assert bladder_element_count(tube.flat_width_m, tube.segments_m(), 3.30e-4) > 200_000
+    # a per-capsule override is checked too, and max_elements lets a user go further on purpose
+    udsn_dict["fidelity"] = {"inflation": {"model": "lumped"}, "inflation_overrides": [
+        {"capsules": [0], "inflation": {"model": "membrane", "element_size_m": 1.0e-4}}]}
+    udsn_dict["effects"] = [e for e in udsn_dict["effects"] if e not in ("leakage", "added_mass", "contact", "wrinkling")]
+    msg = _run_bad(tmp_path, capsys, _dump(udsn_dict))
+    assert "fidelity.inflation_overrides[0].inflation.element_size_m" in msg
+    udsn_dict["fidelity"]["inflation_overrides"][0]["inflation"]["max_elements"] = 3_000_000
+    parse_scenario(udsn_dict)
+
+
 def test_seabed_deeper_than_depth_rating(tmp_path, capsys, udsn_dict):
     """Bluefin-12D (1500 m) at 50 m altitude over a 2000 m seabed: refused."""
     udsn_dict["ocean"]["bathymetry"] = {"kind": "flat", "depth_m": 2000.0}

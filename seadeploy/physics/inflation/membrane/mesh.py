@@ -343,6 +343,24 @@ def _midline(s: np.ndarray, ties_s: np.ndarray, length_m: float, r_f: float):
     return out, nrm
 
 
+def _bladder_lines(flat_width_m: float, segments_m, element_size_m: float) -> tuple[np.ndarray, int]:
+    """The flat bladder's grid: its lines across the tube (arc length s) and its divisions across."""
+    ends = np.cumsum(segments_m)
+    s_lines = [0.0]
+    for a, b in zip(np.r_[0.0, ends[:-1]], ends):
+        k = max(2, int(round((b - a) / element_size_m)))
+        s_lines.extend(list(np.linspace(a, b, k + 1)[1:]))
+    return np.asarray(s_lines), max(2, int(round(flat_width_m / element_size_m)))
+
+
+def bladder_element_count(flat_width_m: float, segments_m, element_size_m: float) -> int:
+    """Triangles of :func:`mesh_bladder` for these arguments, without building it (a scene's
+    check that its resolution is affordable)."""
+    ends = np.cumsum(segments_m)
+    n_s = sum(max(2, int(round((b - a) / element_size_m))) for a, b in zip(np.r_[0.0, ends[:-1]], ends))
+    return 4 * n_s * max(2, int(round(flat_width_m / element_size_m)))
+
+
 def mesh_bladder(flat_width_m: float, segments_m: tuple[float, ...], element_size_m: float, *,
                  fold: bool = True, layer_gap_m: float = 1.0e-3, lens_m: float = 2.0e-4,
                  seal_m: float = 0.0, downstream_lens_fraction: float = 0.1) -> MembraneMesh:
@@ -359,12 +377,7 @@ def mesh_bladder(flat_width_m: float, segments_m: tuple[float, ...], element_siz
     L = float(sum(segments_m))
     W = flat_width_m
     ties_s = np.cumsum(segments_m)[:-1]
-    s_lines = [0.0]
-    for a, b in zip(np.r_[0.0, ties_s], np.r_[ties_s, L]):
-        k = max(2, int(round((b - a) / element_size_m)))
-        s_lines.extend(list(np.linspace(a, b, k + 1)[1:]))
-    s_lines = np.asarray(s_lines)
-    ny = max(2, int(round(W / element_size_m)))
+    s_lines, ny = _bladder_lines(flat_width_m, segments_m, element_size_m)
     y_lines = np.linspace(0.0, W, ny + 1)
     ns = len(s_lines)
     idx_top = np.arange(ns * (ny + 1)).reshape(ns, ny + 1)

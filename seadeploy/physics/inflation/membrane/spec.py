@@ -17,6 +17,11 @@ class InflationMembraneSpec(FrozenSpec):
 
     model: Literal["membrane"] = "membrane"
     element_size_m: PositiveFloat = Field(4.5e-3, description="target triangle edge length (m)")
+    max_elements: PositiveInt = Field(
+        200_000, description="largest mesh a scene may ask for: a finer element_size_m is refused "
+                             "before anything runs (a typo such as 1e-4 for 1e-3 asks for millions "
+                             "of elements, and gigabytes; at 102k elements one simulated second "
+                             "takes ~11 h, docs/performance.md) (-)")
     integrator: Literal["bdf2", "backward_euler", "explicit"] = Field(
         "bdf2", description="time integrator")
     dt_s: PositiveFloat = Field(1.0e-2, description="initial (implicit) or fixed (explicit) time step (s)")
