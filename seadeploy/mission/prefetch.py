@@ -58,7 +58,7 @@ def prefetch_inflations(world, plans, releases, cache: InflationCache, recorded:
 
     with _environ(WORKER_ENV):  # inherited by the spawned workers before they import anything
         pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=mp.get_context("spawn"),
-                                   initializer=pool_worker_init)
+                                   initializer=pool_worker_init, initargs=(os.getpid(),))
         for key, (fn, spec, args) in jobs.items():
             cache.put_pending(key, pool.submit(fn, spec, *args), lambda costs: _add_costs(world, costs))
     return pool

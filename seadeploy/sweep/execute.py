@@ -138,23 +138,25 @@ def limit_worker_threads() -> None:
         pass
 
 
-def pool_worker_init() -> None:
-    """Initializer of this package's process-pool workers: :func:`limit_worker_threads`, and a
-    watchdog thread that ends the worker once its parent is gone. A worker of a parent killed
-    outright (SIGKILL, a crash) would otherwise finish its task and then block for ever writing
-    the result to a pipe that nobody reads. (Not for Dask workers: a worker started by hand is
-    meant to outlive the shell that started it; Dask's nanny looks after its own.)"""
-    limit_worker_threads()
-    parent = os.getppid()
+def pool_worker_init(parent_pid: int | None = None) -> None:
+    """Initializer of this package's process-pool workers (``initargs=(os.getpid(),)``): a
+    watchdog thread that ends the worker once its parent ``parent_pid`` is gone, then
+    :func:`limit_worker_threads`. A worker of a parent killed outright (SIGKILL, a crash) would
+    otherwise finish its task and then block for ever writing the result to a pipe that nobody
+    reads. The watchdog starts first and is given the parent's PID: a parent killed while the
+    worker still imports the simulator is seen too. (Not for Dask workers: a worker started by
+    hand is meant to outlive the shell that started it; Dask's nanny looks after its own.)"""
+    import threading
+
+    parent = os.getppid() if parent_pid is None else parent_pid
 
     def watch():
         while os.getppid() == parent:
             time.sleep(0.5)
         os._exit(1)
 
-    import threading
-
     threading.Thread(target=watch, name="seadeploy-parent-watch", daemon=True).start()
+    limit_worker_threads()
 
 
 def _error_text(exc: BaseException) -> str:
@@ -262,7 +264,7 @@ def _iter_pool(spec, indices, workers, chunk, task, on_lost):
     size = chunk or auto_chunk(len(indices), workers)
     with _environ(WORKER_ENV):  # inherited by the spawned workers before they import anything
         pool = ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
-                                   initializer=pool_worker_init)
+                                   initializer=pool_worker_init, initargs=(os.getpid(),))
         pending = {pool.submit(task, spec, c): c for c in _chunks(indices, size)}
     try:
         while pending:

@@ -95,20 +95,23 @@ import multiprocessing as mp, os, signal, sys, time
 from concurrent.futures import ProcessPoolExecutor
 from seadeploy.sweep.execute import pool_worker_init
 if __name__ == "__main__":
-    pool = ProcessPoolExecutor(max_workers=1, mp_context=mp.get_context("spawn"), initializer=pool_worker_init)
+    pool = ProcessPoolExecutor(max_workers=1, mp_context=mp.get_context("spawn"), initializer=pool_worker_init,
+                               initargs=(os.getpid(),))
     f = pool.submit(time.sleep, 60.0)
     while not f.running():
         time.sleep(0.05)
-    time.sleep(1.0)  # the worker has run its initializer and is sleeping in the task
+    time.sleep(float(sys.argv[1]))  # 0: the worker still starts up; 3: it sleeps in the task
     print(*[p.pid for p in pool._processes.values()], flush=True)
     os.kill(os.getpid(), signal.SIGKILL)
 """
 
 
-def test_a_worker_ends_when_its_parent_is_killed():
+@pytest.mark.parametrize("delay_s", [0.0, 3.0])
+def test_a_worker_ends_when_its_parent_is_killed(delay_s):
     """A parent killed outright (SIGKILL) cannot clean up; its pool workers end by themselves
-    (before, they finished their task and then blocked for ever on the result pipe)."""
-    p = subprocess.run([sys.executable, "-c", _ORPHAN], capture_output=True, text=True, timeout=120)
+    (before, they finished their task and then blocked for ever on the result pipe), whether
+    the worker was still starting up (importing the simulator) or inside its task."""
+    p = subprocess.run([sys.executable, "-c", _ORPHAN, str(delay_s)], capture_output=True, text=True, timeout=120)
     assert p.returncode == -signal.SIGKILL
     pids = [int(x) for x in p.stdout.split()]
     assert len(pids) == 1
