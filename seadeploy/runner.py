@@ -36,7 +36,8 @@ def run_inflation_scene(scene, *, recorder=None) -> dict:
     else:
         inflow = InflowConstant(f.flow_m3ps, f.stop_s if f.stop_s is not None else float("inf"))
     res = tier.simulate(scene.tube, cond, inflow, effects=frozenset(scene.effects) & tier.supported_effects,
-                        t_end_s=scene.duration_s, recorder=recorder, entity="world/inflation")
+                        t_end_s=scene.duration_s, recorder=recorder, entity="world/inflation",
+                        record_interval_s=scene.recording.inflation_cadence_s)
     return {
         "scenario": {"name": scene.name, "scene": scene.scene, "seed": scene.seed},
         "effects": sorted(e.value for e in scene.effects),

@@ -258,11 +258,11 @@ def _placeholder_inputs(tier, cap, cond, eff):
     return (tier.spec, tube, cond, inflow, eff, t_end), (tube, cond, inflow, eff, t_end)
 
 
-def placeholder_job(tier, tube, cond, inflow, eff, t_end, recorder=None, entity=""):
+def placeholder_job(tier, tube, cond, inflow, eff, t_end, recorder=None, entity="", record_interval_s=None):
     """The tier against a pressure-switched pump. Returns (result, {model: wall s})."""
     t0 = time.perf_counter()
     res = _tier(tier).simulate(tube, cond, inflow, effects=eff, t_end_s=t_end, recorder=recorder,
-                               entity=entity)
+                               entity=entity, record_interval_s=record_interval_s)
     return res, {"inflation": time.perf_counter() - t0}
 
 
@@ -276,7 +276,7 @@ def _pump_inputs(world, tier, cap, cond, eff, anch):
 
 
 def pump_job(tier, cap, soil, cond, eff, anch, circuit_leaks, recorder=None, entity="",
-             anchor_entity=""):
+             anchor_entity="", record_interval_s=None):
     """Seed section 4.3 for one landing: the pump network fills the tube (the tier's inflow until the
     working pressure), then runs on to install the caisson. Returns ((pump start s, inflation
     result, anchor result), {model: wall s}); the inflation result is None when the circuit fails
@@ -295,7 +295,8 @@ def pump_job(tier, cap, soil, cond, eff, anch, circuit_leaks, recorder=None, ent
     t_fill = t_pump + 1.5 * sum(tube.chamber_volumes_m3()) / cap.pump.flow_m3ps + 5.0
     t0 = time.perf_counter()
     res = _tier(tier).simulate(tube, cond, _UntilWorking(net, tube.working_pressure_Pa), effects=eff,
-                               t_end_s=t_fill, recorder=recorder, entity=entity)
+                               t_end_s=t_fill, recorder=recorder, entity=entity,
+                               record_interval_s=record_interval_s)
     t1 = time.perf_counter()
     ares = simulate_anchor(cap, soil, cond, network=net, initial_pressure_Pa=res.final_pressure_Pa,
                            dt_s=anch.dt_s, hold_s=anch.hold_s, recorder=recorder, entity=anchor_entity)
@@ -342,7 +343,7 @@ def _inflate_placeholder(tier, out, cap, cond, eff, t_l, anch, cache, recorder, 
 
     def compute():
         res, costs = placeholder_job(tier, *args, recorder=recorder if record_inflation else None,
-                                     entity=entity)
+                                     entity=entity, record_interval_s=world.scene.recording.inflation_cadence_s)
         _add_costs(world, costs)
         return res
 
@@ -379,7 +380,8 @@ def _anchor_and_inflate(world, tier, out, cap, cond, eff, t_l, anch, cache, reco
 
     def compute():
         value, costs = pump_job(tier, *args, recorder=recorder if record_inflation else None, entity=entity,
-                                anchor_entity=f"capsules/c{out.id:03d}/anchor")
+                                anchor_entity=f"capsules/c{out.id:03d}/anchor",
+                                record_interval_s=world.scene.recording.inflation_cadence_s)
         _add_costs(world, costs)
         return value
 

@@ -240,7 +240,10 @@ class RecordingSection(FrozenSpec):
     """What the recording holds and how often."""
 
     cadence_s: PositiveFloat = Field(10.0, description="platform/energy sample interval (s of sim time)")
-    inflation_cadence_s: PositiveFloat = Field(0.5, description="inflation frames interval (s of sim time)")
+    inflation_cadence_s: PositiveFloat | None = Field(
+        None, description="interval of a recorded inflation's frames (s of sim time); default the "
+                          "tier's own: fidelity.inflation.record_interval_s (membrane, 0.1 s) or "
+                          "record_every_s (lumped, 0.25 s)")
     inflation_capsules: Literal["all", "first", "none"] = Field(
         "first", description="which capsules record their inflation frames")
 

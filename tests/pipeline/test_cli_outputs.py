@@ -163,3 +163,37 @@ def test_anchor_scene_results_have_time_series(tmp_path):
     h = res["history"]
     assert len(h["penetration_m"]) == len(h["time_s"]) > 10
     assert max(h["penetration_m"]) == pytest.approx(res["anchor"]["penetration_m"])
+
+
+@pytest.mark.parametrize("scene, sets, entity, default_s", [
+    ("seed_tube.yaml", [], "/world/inflation/tube", 0.25),
+    ("seed_tube_membrane.yaml", ["fidelity.inflation.element_size_m=0.014", "duration_s=2"],
+     "/world/inflation/membrane", 0.1),
+    ("udsn_transect.yaml", ["payload.count=2", "fidelity.inflation.model=lumped",
+                            "effects=[gravity, buoyancy, drag, current, hydrostatic]"],
+     "/world/capsules/c000/inflation/tube", 0.25),
+])
+def test_recording_inflation_cadence_sets_the_frames(tmp_path, capsys, scene, sets, entity, default_s):
+    """``recording.inflation_cadence_s`` spaces a recorded inflation's frames (it was read by
+    nothing: the frames kept the tier's own interval whatever it said); unset, the tier's own
+    interval (lumped ``record_every_s`` 0.25 s, membrane ``record_interval_s`` 0.1 s). The
+    results do not change. A frame falls at the first step end at or after its time. (An
+    inflation scene alone, lumped and membrane; a mission's recorded capsule.)"""
+    args = [a for s in sets for a in ("--set", s)]
+    runs = {}
+    for name, cadence in (("default", None), ("set", 0.5)):
+        extra = [] if cadence is None else ["--set", f"recording.inflation_cadence_s={cadence}"]
+        rrd, res = tmp_path / f"{name}.rrd", tmp_path / f"{name}.json"
+        assert main(["run", str(ROOT / "scenarios" / scene), "--record", str(rrd), "--results", str(res),
+                     *args, *extra]) == 0
+        t = np.array(sorted(set(read_rrd(rrd)[entity].times_s)))
+        out = json.loads(res.read_text())
+        runs[name] = t, out["inflation"] if "inflation" in out else out["capsules"][0]["inflation"]
+        want = default_s if cadence is None else cadence
+        assert t[0] == 0.0 and len(t) >= 4
+        assert abs(len(t) - (t[-1] / want + 1)) <= 2  # one frame per interval, and one at the end
+        assert np.median(np.diff(t)) == pytest.approx(want, rel=0.2)
+    capsys.readouterr()
+    (_, a), (_, b) = runs["default"], runs["set"]
+    for k in ("deploy_time_s", "tie_release_times_s", "final_pressure_Pa", "final_volume_m3", "newton_iterations"):
+        assert a.get(k) == b.get(k), k

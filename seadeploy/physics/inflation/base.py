@@ -159,4 +159,7 @@ class InflationTier(Protocol):
 
     def simulate(self, tube, conditions: InflationConditions, inflow: InflowSource, *,
                  effects: frozenset[Effect], t_end_s: float, recorder=None,
-                 entity: str = "world/inflation") -> InflationResult: ...
+                 entity: str = "world/inflation", record_interval_s: float | None = None) -> InflationResult:
+        """``record_interval_s``: the interval of the frames sent to ``recorder`` (None: the
+        tier's own); it changes no result."""
+        ...

@@ -111,7 +111,8 @@ class InflationLumped:
         return p
 
     def simulate(self, tube, conditions: InflationConditions, inflow, *, effects=frozenset(),
-                 t_end_s: float = 60.0, recorder=None, entity: str = "world/inflation") -> InflationResult:
+                 t_end_s: float = 60.0, recorder=None, entity: str = "world/inflation",
+                 record_interval_s: float | None = None) -> InflationResult:
         wall0 = time.perf_counter()
         spec = self.spec
         gas = tube.fluid == "air"
@@ -132,7 +133,9 @@ class InflationLumped:
         failure = None
         p_burst = tube.film.burst_stress_Pa * tube.film.thickness_m / tube.radius_m
         times, pres, vols = [], [], []
-        next_rec = 0.0
+        next_rec = 0.0  # the history's next sample
+        frame_dt = spec.record_every_s if record_interval_s is None else float(record_interval_s)
+        next_frame = 0.0  # the recorder's next frame
 
         def unit_rate(q_m3ps, p_g):
             # inflow in state units per second
@@ -150,7 +153,11 @@ class InflationLumped:
             return f
 
         def log(force=False):
-            nonlocal next_rec
+            nonlocal next_rec, next_frame
+            if recorder is not None and (force or t + 1e-12 >= next_frame):
+                next_frame = t + frame_dt
+                recorder.set_time(t)
+                recorder.line_strips(f"{entity}/tube", [hinge_polyline(segs, np.minimum(fills(fluid, p), 1.0))])
             if t + 1e-12 < next_rec and not force:
                 return
             next_rec = t + spec.record_every_s
@@ -158,9 +165,6 @@ class InflationLumped:
             times.append(t)
             pres.append([p if j < open_n else 0.0 for j in range(n)])
             vols.append(list(np.minimum(f, 1.0) * caps * np.where(f > 1, 1 + p / K_tube, 1.0)))
-            if recorder is not None:
-                recorder.set_time(t)
-                recorder.line_strips(f"{entity}/tube", [hinge_polyline(segs, np.minimum(f, 1.0))])
 
         log(True)
         while t < t_end_s - 1e-12:

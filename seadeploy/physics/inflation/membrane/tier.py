@@ -73,8 +73,9 @@ class InflationMembrane:
 
     def simulate(self, tube, conditions: InflationConditions, inflow: InflowSource, *,
                  effects: frozenset[Effect], t_end_s: float, recorder=None,
-                 entity: str = "world/inflation") -> InflationResult:
-        """Inflate ``tube`` (a :class:`~seadeploy.payload.tube.TubeSpec`) from its Z-fold."""
+                 entity: str = "world/inflation", record_interval_s: float | None = None) -> InflationResult:
+        """Inflate ``tube`` (a :class:`~seadeploy.payload.tube.TubeSpec`) from its Z-fold; frames
+        to ``recorder`` every ``record_interval_s`` (default the spec's ``record_interval_s``)."""
         from seadeploy.physics.inflation.membrane.runner import RunSetup, run_inflation
 
         bad = set(effects) - self.supported_effects
@@ -88,6 +89,9 @@ class InflationMembrane:
                          deploy_pressure_Pa=self.spec.deploy_pressure_Pa, deploy_volume_m3=v_deploy,
                          added_mass_length_m=self.spec.added_mass_length_m or 0.5 * tube.radius_m,
                          seabed_depth_below_m=tube.radius_m, parts=tube_parts(tube, mesh))
+        spec = self.spec
+        if record_interval_s is not None and recorder is not None:
+            spec = spec.model_copy(update={"record_interval_s": float(record_interval_s)})
         return run_inflation(mesh, tube.film, conditions, inflow, effects=frozenset(effects),
-                             spec=self.spec, t_end_s=t_end_s, fluid=tube.fluid, setup=setup,
+                             spec=spec, t_end_s=t_end_s, fluid=tube.fluid, setup=setup,
                              recorder=recorder, entity=entity)
