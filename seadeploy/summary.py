@@ -88,6 +88,10 @@ def print_summary(results: dict, console: Console | None = None) -> None:
         n = results["network"]
         c.print(f"network: {n.get('node_count')} nodes, coverage {n.get('coverage_area_m2', 0) / 1e6:.3f} km^2, "
                 f"connected={n.get('connected')}, components={n.get('components')}, min degree {n.get('min_degree')}")
+    if "geo" in results:
+        la, lo = results["geo"]["origin_lat_lon_deg"]
+        c.print(f"geographic: origin {abs(la):.5f} {'N' if la >= 0 else 'S'} {abs(lo):.5f} {'E' if lo >= 0 else 'W'} "
+                "(WGS84): the latitude and longitude of every release, target, landing and sensor in results.geo")
     lost = results.get("cost", {}).get("inflation_reruns_after_lost_worker")
     if lost:
         c.print(f"[yellow]warning[/yellow]: {lost} inflation run(s) lost with their worker process "

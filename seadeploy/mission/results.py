@@ -8,7 +8,7 @@ from seadeploy import __version__
 from seadeploy.capsule.lifecycle import CapsuleState
 from seadeploy.physics.inflation.base import _jsonable
 
-__all__ = ["mission_results", "capsule_dict"]
+__all__ = ["mission_results", "capsule_dict", "geo_results"]
 
 
 def _anchor_keys(o) -> dict:
@@ -83,5 +83,34 @@ def mission_results(world, traj, outcomes, *, cache, wall_s: float) -> dict:
             "inflation_shared": cache.lookups - cache.runs,
         },
         "capsules": [capsule_dict(o) for o in outcomes],
+        **({"geo": geo_results(scene, outcomes)} if scene.path.origin is not None else {}),
         "timing": {"wall_s": wall_s},
     })
+
+
+def geo_results(scene, outcomes) -> dict:
+    """Latitude and longitude (WGS84, deg, to 1e-8: ~1 mm) of the waypoints and of each capsule's
+    release point, target, landing point and sensors, from the scene's ``path.origin``
+    (:mod:`seadeploy.ocean.geodesy`: the frame is the tangent plane there)."""
+    from seadeploy.ocean.geodesy import enu_to_geodetic
+
+    o = scene.path.origin
+
+    def ll(points):
+        if points is None or len(points) == 0:
+            return None
+        a = np.asarray(points, dtype=float)
+        g = enu_to_geodetic(a.reshape(-1, a.shape[-1]), o.lat_deg, o.lon_deg)[:, :2]
+        out = [[round(float(la), 8), round(float(lo), 8)] for la, lo in g]
+        return out if a.ndim > 1 else out[0]
+
+    return {
+        "datum": "WGS84",
+        "frame": "local tangent plane at the origin: x east, y north, z up (m)",
+        "origin_lat_lon_deg": [o.lat_deg, o.lon_deg],
+        "waypoints_lat_lon_deg": ll(scene.path.waypoints_m),
+        "capsules": [{"id": c.id, "release_lat_lon_deg": ll(c.release_position_m),
+                      "target_lat_lon_deg": ll(c.target_position_m),
+                      "landing_lat_lon_deg": ll(c.landing_position_m),
+                      "sensors_lat_lon_deg": ll(c.sensor_positions_m)} for c in outcomes],
+    }

@@ -13,7 +13,14 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Field, NonNegativeFloat, PositiveFloat, TypeAdapter, field_validator
+from pydantic import (
+    Field,
+    NonNegativeFloat,
+    PositiveFloat,
+    TypeAdapter,
+    field_validator,
+    model_validator,
+)
 
 from seadeploy.effects import Effect
 from seadeploy.ocean.soil import SoilSpec
@@ -68,6 +75,22 @@ class MissionScene(_SceneBase):
     fidelity: FidelitySection = FidelitySection()
     sensing: SensingSection = SensingSection()
     recording: RecordingSection = RecordingSection()
+
+    @model_validator(mode="before")
+    @classmethod
+    def _water_latitude_from_origin(cls, data):
+        """With ``path.origin`` given, the water column's latitude (gravity, pressure from depth)
+        defaults to the origin's, not to the section's 30 deg."""
+        if not isinstance(data, dict):
+            return data
+        path, ocean = data.get("path"), data.get("ocean", {})
+        origin = path.get("origin") if isinstance(path, dict) else None
+        if not (isinstance(origin, dict) and "lat_deg" in origin and isinstance(ocean, dict)):
+            return data
+        water = ocean.get("water", {})
+        if not isinstance(water, dict) or "latitude_deg" in water:
+            return data
+        return {**data, "ocean": {**ocean, "water": {**water, "latitude_deg": origin["lat_deg"]}}}
 
 
 class InflowSpec(FrozenSpec):

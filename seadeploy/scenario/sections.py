@@ -95,7 +95,9 @@ class PathSection(FrozenSpec):
 
     waypoints_m: tuple[tuple[Coordinate, Coordinate], ...] = Field(
         ..., min_length=2, max_length=10_000, description="waypoints (m), within +-10,000 km of the origin")
-    origin: Origin | None = None
+    origin: Origin | None = Field(
+        None, description="geographic origin of the frame (WGS84): results then give every position's "
+                          "latitude and longitude (results.geo; the frame is the tangent plane there)")
 
     @model_validator(mode="after")
     def _distinct(self):
@@ -114,7 +116,8 @@ class WaterSection(FrozenSpec):
         (35.16504,), min_length=1, description="SA (g/kg), TEOS-10 range 0-42")
     conservative_temperature_C: tuple[Annotated[float, Field(ge=-2.5, le=40.0)], ...] = Field(
         (2.0,), min_length=1, description="CT (deg C), TEOS-10 oceanic range -2.5-40")
-    latitude_deg: float = Field(30.0, ge=-90, le=90, description="latitude (deg)")
+    latitude_deg: float = Field(30.0, ge=-90, le=90, description="latitude for gravity and for pressure "
+                                "from depth (deg); a mission with path.origin defaults to its lat_deg")
 
     @model_validator(mode="after")
     def _lengths(self):
