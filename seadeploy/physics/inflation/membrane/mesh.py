@@ -355,10 +355,9 @@ def _bladder_lines(flat_width_m: float, segments_m, element_size_m: float) -> tu
 
 def bladder_element_count(flat_width_m: float, segments_m, element_size_m: float) -> int:
     """Triangles of :func:`mesh_bladder` for these arguments, without building it (a scene's
-    check that its resolution is affordable)."""
-    ends = np.cumsum(segments_m)
-    n_s = sum(max(2, int(round((b - a) / element_size_m))) for a, b in zip(np.r_[0.0, ends[:-1]], ends))
-    return 4 * n_s * max(2, int(round(flat_width_m / element_size_m)))
+    check that its resolution is affordable): two sheets of the grid's cells, two triangles each."""
+    s_lines, ny = _bladder_lines(flat_width_m, segments_m, element_size_m)
+    return 4 * (len(s_lines) - 1) * ny
 
 
 def mesh_bladder(flat_width_m: float, segments_m: tuple[float, ...], element_size_m: float, *,
