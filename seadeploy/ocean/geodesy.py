@@ -42,10 +42,9 @@ def _ecef_to_geodetic(xyz: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarr
         lat = new
         if done:
             break
-    n = WGS84_A_M / np.sqrt(1.0 - _E2 * np.sin(lat) ** 2)
-    cl = np.cos(lat)
-    h = np.where(np.abs(cl) > 1e-9, p / np.where(np.abs(cl) > 1e-9, cl, 1.0) - n,
-                 np.abs(z) - n * (1.0 - _E2))
+    sl = np.sin(lat)
+    # p cos + z sin = N + h - N e^2 sin^2 = h + a sqrt(1 - e^2 sin^2): valid at the poles too
+    h = p * np.cos(lat) + z * sl - WGS84_A_M * np.sqrt(1.0 - _E2 * sl ** 2)
     return np.degrees(lat), np.degrees(lon), h
 
 
