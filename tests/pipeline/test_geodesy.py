@@ -34,6 +34,7 @@ def test_closed_forms_at_the_equator_and_the_up_axis():
     assert (lat, lon) == (pytest.approx(36.6, abs=1e-12), pytest.approx(-122.0, abs=1e-12))
     assert h == pytest.approx(-4000.0, abs=1e-6)
     assert enu_to_geodetic([10.0, 0.0], 0.0, 179.99999)[1] < -179.9999  # wraps to [-180, 180)
+    assert enu_to_geodetic([0.0, 0.0, -10.0], 90.0, 0.0)[::2] == pytest.approx([90.0, -10.0], abs=1e-9)  # pole
 
 
 @pytest.mark.parametrize("lat0", [-60.0, 0.0, 36.6, 75.0])
